@@ -1,0 +1,8 @@
+//! The FMI 2.0 Co-Simulation boundary. Everything `unsafe` in the crate lives below here.
+
+pub mod bindings;
+pub mod variables;
+
+/// The FMU's `modelIdentifier`: the name of the `.fmu`, of the shared library inside it and the
+/// prefix-free function names it exports.
+pub const MODEL_IDENTIFIER: &str = "DeepGrooveBallBearing";

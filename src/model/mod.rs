@@ -1,0 +1,19 @@
+//! The physics of the bearing, after Rehab, Tian, Ball & Gu (2015). Plain Rust: no FFI, no FMI.
+
+/// The largest ball count of this build: `BEARING_N_MAX` at compile time, 9 (the 6206) by default.
+pub const N_MAX: usize = parse_n_max(option_env!("BEARING_N_MAX"));
+
+const fn parse_n_max(s: Option<&str>) -> usize {
+    let Some(s) = s else { return 9 };
+    let b = s.as_bytes();
+    assert!(!b.is_empty(), "BEARING_N_MAX is empty");
+    let mut n = 0usize;
+    let mut i = 0;
+    while i < b.len() {
+        assert!(b[i].is_ascii_digit(), "BEARING_N_MAX must be a whole number");
+        n = n * 10 + (b[i] - b'0') as usize;
+        i += 1;
+    }
+    assert!(n >= 1 && n <= 64, "BEARING_N_MAX must be between 1 and 64");
+    n
+}
