@@ -60,8 +60,14 @@ pub static DEFECT_KIND: EnumType = EnumType {
     description: "Where the local race defect is",
     items: &[
         ("none", "No defect (baseline)"),
-        ("outer", "Defect on the stationary outer race, at angle defect.angle from +X"),
-        ("inner", "Defect on the rotating inner race, at angle defect.angle from the shaft's zero mark"),
+        (
+            "outer",
+            "Defect on the stationary outer race, at angle defect.angle from +X",
+        ),
+        (
+            "inner",
+            "Defect on the rotating inner race, at angle defect.angle from the shaft's zero mark",
+        ),
     ],
 };
 
@@ -69,8 +75,14 @@ pub static BODY_COUPLING: EnumType = EnumType {
     name: "BodyCoupling",
     description: "Who owns the motion of a body",
     items: &[
-        ("integrated", "The FMU integrates the body's equations of motion"),
-        ("prescribed", "The body's motion comes from the *_in inputs (another model owns it)"),
+        (
+            "integrated",
+            "The FMU integrates the body's equations of motion",
+        ),
+        (
+            "prescribed",
+            "The body's motion comes from the *_in inputs (another model owns it)",
+        ),
     ],
 };
 
@@ -234,18 +246,80 @@ pub struct DisplayUnitDef {
 
 /// Every unit the variables use.
 pub static UNITS: &[UnitDef] = &[
-    unit("m", 0, 1, 0, 0, &[DisplayUnitDef { name: "mm", factor: 1e3, offset: 0.0 }, DisplayUnitDef { name: "um", factor: 1e6, offset: 0.0 }]),
+    unit(
+        "m",
+        0,
+        1,
+        0,
+        0,
+        &[
+            DisplayUnitDef {
+                name: "mm",
+                factor: 1e3,
+                offset: 0.0,
+            },
+            DisplayUnitDef {
+                name: "um",
+                factor: 1e6,
+                offset: 0.0,
+            },
+        ],
+    ),
     unit("m/s", 0, 1, -1, 0, &[]),
     unit("m/s2", 0, 1, -2, 0, &[]),
     unit("N", 1, 1, -2, 0, &[]),
-    unit("rad", 0, 0, 0, 1, &[DisplayUnitDef { name: "deg", factor: 180.0 / std::f64::consts::PI, offset: 0.0 }]),
-    unit("rad/s", 0, 0, -1, 1, &[DisplayUnitDef { name: "rpm", factor: 30.0 / std::f64::consts::PI, offset: 0.0 }]),
+    unit(
+        "rad",
+        0,
+        0,
+        0,
+        1,
+        &[DisplayUnitDef {
+            name: "deg",
+            factor: 180.0 / std::f64::consts::PI,
+            offset: 0.0,
+        }],
+    ),
+    unit(
+        "rad/s",
+        0,
+        0,
+        -1,
+        1,
+        &[DisplayUnitDef {
+            name: "rpm",
+            factor: 30.0 / std::f64::consts::PI,
+            offset: 0.0,
+        }],
+    ),
     unit("Hz", 0, 0, -1, 0, &[]),
     unit("kg", 1, 0, 0, 0, &[]),
     unit("N/m", 1, 0, -2, 0, &[]),
     unit("N.s/m", 1, 0, -1, 0, &[]),
-    unit("Pa", 1, -1, -2, 0, &[DisplayUnitDef { name: "GPa", factor: 1e-9, offset: 0.0 }]),
-    unit("s", 0, 0, 1, 0, &[DisplayUnitDef { name: "us", factor: 1e6, offset: 0.0 }]),
+    unit(
+        "Pa",
+        1,
+        -1,
+        -2,
+        0,
+        &[DisplayUnitDef {
+            name: "GPa",
+            factor: 1e-9,
+            offset: 0.0,
+        }],
+    ),
+    unit(
+        "s",
+        0,
+        0,
+        1,
+        0,
+        &[DisplayUnitDef {
+            name: "us",
+            factor: 1e6,
+            offset: 0.0,
+        }],
+    ),
     // N/m^1.5 = kg m^-0.5 s^-2: FMI's BaseUnit exponents are integers, so this unit declares only
     // kg and s and its description says the m^-0.5.
     unit("N/m1.5", 1, 0, -2, 0, &[]),
@@ -259,7 +333,14 @@ const fn unit(
     rad: i32,
     display: &'static [DisplayUnitDef],
 ) -> UnitDef {
-    UnitDef { name, kg, m, s, rad, display }
+    UnitDef {
+        name,
+        kg,
+        m,
+        s,
+        rad,
+        display,
+    }
 }
 
 /// The variable table, built once.
@@ -286,92 +367,493 @@ fn build_table() -> Vec<Variable> {
     let mut t = TableBuilder::default();
     let pos = Some(0.0);
     // --- bearing geometry and material (Table I of the paper) -----------------------------
-    t.param(Q::BallDiameter, "bearing.D", 9.48e-3, "m", pos, None, "Ball diameter D (Table I)");
-    t.param(Q::PitchDiameter, "bearing.d_m", 46.96e-3, "m", pos, None, "Pitch diameter d_m (Table I); must equal (d_i + d_o)/2 within 1 %");
-    t.param(Q::InnerRaceDiameter, "bearing.d_i", 37.48e-3, "m", pos, None, "Inner race (groove bottom) diameter d_i (Table I)");
-    t.param(Q::OuterRaceDiameter, "bearing.d_o", 56.45e-3, "m", pos, None, "Outer race (groove bottom) diameter d_o (Table I); d_o - d_i must equal 2 D within 1 %");
-    t.int_param(Q::BallCount, "bearing.Nb", 9, 1, N_MAX as i32, "Number of balls N_b (Table I); at most N_MAX of this build (ball[k].Q outputs)");
+    t.param(
+        Q::BallDiameter,
+        "bearing.D",
+        9.48e-3,
+        "m",
+        pos,
+        None,
+        "Ball diameter D (Table I)",
+    );
+    t.param(
+        Q::PitchDiameter,
+        "bearing.d_m",
+        46.96e-3,
+        "m",
+        pos,
+        None,
+        "Pitch diameter d_m (Table I); must equal (d_i + d_o)/2 within 1 %",
+    );
+    t.param(
+        Q::InnerRaceDiameter,
+        "bearing.d_i",
+        37.48e-3,
+        "m",
+        pos,
+        None,
+        "Inner race (groove bottom) diameter d_i (Table I)",
+    );
+    t.param(
+        Q::OuterRaceDiameter,
+        "bearing.d_o",
+        56.45e-3,
+        "m",
+        pos,
+        None,
+        "Outer race (groove bottom) diameter d_o (Table I); d_o - d_i must equal 2 D within 1 %",
+    );
+    t.int_param(
+        Q::BallCount,
+        "bearing.Nb",
+        9,
+        1,
+        N_MAX as i32,
+        "Number of balls N_b (Table I); at most N_MAX of this build (ball[k].Q outputs)",
+    );
     t.param(Q::InnerConformity, "bearing.f_i", 0.52, "", Some(0.5), Some(1.0), "Inner groove curvature ratio f_i = r_groove/D (not in the paper; typical deep-groove value); must be > 0.5");
     t.param(Q::OuterConformity, "bearing.f_o", 0.52, "", Some(0.5), Some(1.0), "Outer groove curvature ratio f_o = r_groove/D (not in the paper; typical deep-groove value); must be > 0.5");
-    t.param(Q::Clearance, "bearing.Pd", 10e-6, "m", Some(-50e-6), Some(1e-3), "Diametral (radial internal) clearance P_d (Table I p_d); negative = preload, >= -50 um");
-    t.param(Q::YoungsModulus, "bearing.E", 210e9, "Pa", pos, None, "Young's modulus E of balls and races (Table I)");
-    t.param(Q::PoissonRatio, "bearing.nu", 0.3, "", Some(0.0), Some(0.5), "Poisson's ratio nu (Table I)");
-    t.param(Q::LoadExponent, "bearing.n", 1.5, "", Some(1.0), Some(2.0), "Load-deflection exponent n of eq. (1): 3/2 for balls, 10/9 for rollers");
-    t.param(Q::HertzConstant, "bearing.K", 0.0, "N/m1.5", Some(0.0), None, "Load-deflection constant K of eq. (1); 0 = computed from geometry by eqs. (2)-(3)");
+    t.param(
+        Q::Clearance,
+        "bearing.Pd",
+        10e-6,
+        "m",
+        Some(-50e-6),
+        Some(1e-3),
+        "Diametral (radial internal) clearance P_d (Table I p_d); negative = preload, >= -50 um",
+    );
+    t.param(
+        Q::YoungsModulus,
+        "bearing.E",
+        210e9,
+        "Pa",
+        pos,
+        None,
+        "Young's modulus E of balls and races (Table I)",
+    );
+    t.param(
+        Q::PoissonRatio,
+        "bearing.nu",
+        0.3,
+        "",
+        Some(0.0),
+        Some(0.5),
+        "Poisson's ratio nu (Table I)",
+    );
+    t.param(
+        Q::LoadExponent,
+        "bearing.n",
+        1.5,
+        "",
+        Some(1.0),
+        Some(2.0),
+        "Load-deflection exponent n of eq. (1): 3/2 for balls, 10/9 for rollers",
+    );
+    t.param(
+        Q::HertzConstant,
+        "bearing.K",
+        0.0,
+        "N/m1.5",
+        Some(0.0),
+        None,
+        "Load-deflection constant K of eq. (1); 0 = computed from geometry by eqs. (2)-(3)",
+    );
     // --- supports (Sawalhi & Randall 2008; k_s = 0, see documentation) ---------------------
-    t.param(Q::ShaftMass, "shaft.m", 5.26, "kg", pos, None, "Shaft + inner race mass M_s (Table I)");
-    t.param(Q::ShaftStiffness, "shaft.k", 0.0, "N/m", Some(0.0), None, "Shaft support stiffness to ground k_s (0: the bearing carries the load)");
-    t.param(Q::ShaftDamping, "shaft.c", 1376.8, "N.s/m", Some(0.0), None, "Shaft support damping c_s (Sawalhi & Randall 2008)");
-    t.param(Q::HousingMass, "housing.m", 1.0, "kg", pos, None, "Housing + outer race mass M_h (Table I)");
-    t.param(Q::HousingStiffness, "housing.k", 15.1e6, "N/m", Some(0.0), None, "Housing (pedestal) stiffness to ground k_h (Sawalhi & Randall 2008)");
-    t.param(Q::HousingDamping, "housing.c", 2210.7, "N.s/m", Some(0.0), None, "Housing (pedestal) damping c_h (Sawalhi & Randall 2008)");
+    t.param(
+        Q::ShaftMass,
+        "shaft.m",
+        5.26,
+        "kg",
+        pos,
+        None,
+        "Shaft + inner race mass M_s (Table I)",
+    );
+    t.param(
+        Q::ShaftStiffness,
+        "shaft.k",
+        0.0,
+        "N/m",
+        Some(0.0),
+        None,
+        "Shaft support stiffness to ground k_s (0: the bearing carries the load)",
+    );
+    t.param(
+        Q::ShaftDamping,
+        "shaft.c",
+        1376.8,
+        "N.s/m",
+        Some(0.0),
+        None,
+        "Shaft support damping c_s (Sawalhi & Randall 2008)",
+    );
+    t.param(
+        Q::HousingMass,
+        "housing.m",
+        1.0,
+        "kg",
+        pos,
+        None,
+        "Housing + outer race mass M_h (Table I)",
+    );
+    t.param(
+        Q::HousingStiffness,
+        "housing.k",
+        15.1e6,
+        "N/m",
+        Some(0.0),
+        None,
+        "Housing (pedestal) stiffness to ground k_h (Sawalhi & Randall 2008)",
+    );
+    t.param(
+        Q::HousingDamping,
+        "housing.c",
+        2210.7,
+        "N.s/m",
+        Some(0.0),
+        None,
+        "Housing (pedestal) damping c_h (Sawalhi & Randall 2008)",
+    );
     // --- defect (eqs. 18-21) -----------------------------------------------------------------
-    t.enum_param(Q::DefectKind, "defect.kind", &DEFECT_KIND, 1, "Defect location: none, outer or inner race");
-    t.param(Q::DefectWidth, "defect.width", 0.6e-3, "m", pos, Some(10e-3), "Defect width W along the race (paper: 0.6 mm small, 2.0 mm large)");
+    t.enum_param(
+        Q::DefectKind,
+        "defect.kind",
+        &DEFECT_KIND,
+        1,
+        "Defect location: none, outer or inner race",
+    );
+    t.param(
+        Q::DefectWidth,
+        "defect.width",
+        0.6e-3,
+        "m",
+        pos,
+        Some(10e-3),
+        "Defect width W along the race (paper: 0.6 mm small, 2.0 mm large)",
+    );
     t.param(Q::DefectAngle, "defect.angle", 0.0, "rad", Some(-2.0 * std::f64::consts::PI), Some(2.0 * std::f64::consts::PI), "Defect centre angle: outer race from +X (the load direction), inner race from the shaft's zero mark");
-    t.param(Q::DefectDepth, "defect.depth", 0.0, "m", Some(0.0), Some(1e-3), "Defect depth Delta; 0 = from the width by eq. (19)");
-    t.param(Q::CagePhase, "cage.phi0", 0.0, "rad", Some(-2.0 * std::f64::consts::PI), Some(2.0 * std::f64::consts::PI), "Initial angle phi_0 of ball 1 from +X (eq. 5)");
+    t.param(
+        Q::DefectDepth,
+        "defect.depth",
+        0.0,
+        "m",
+        Some(0.0),
+        Some(1e-3),
+        "Defect depth Delta; 0 = from the width by eq. (19)",
+    );
+    t.param(
+        Q::CagePhase,
+        "cage.phi0",
+        0.0,
+        "rad",
+        Some(-2.0 * std::f64::consts::PI),
+        Some(2.0 * std::f64::consts::PI),
+        "Initial angle phi_0 of ball 1 from +X (eq. 5)",
+    );
     t.param(Q::SolverStep, "solver.step", 6e-6, "s", Some(1e-8), Some(1e-3), "Internal fixed integration step of the RK4 solver (paper: 6 us); the last step before a communication point is shortened");
     t.bool_param(Q::InitEquilibrium, "init.equilibrium", false, "false: start at rest at zero displacement (the paper); true: start at rest in static equilibrium under the initial loads");
-    t.enum_param(Q::ShaftCoupling, "coupling.shaft", &BODY_COUPLING, 1, "integrated: the FMU integrates the shaft; prescribed: shaft motion from shaft.*_in");
-    t.enum_param(Q::HousingCoupling, "coupling.housing", &BODY_COUPLING, 1, "integrated: the FMU integrates the housing; prescribed: housing motion from housing.*_in");
+    t.enum_param(
+        Q::ShaftCoupling,
+        "coupling.shaft",
+        &BODY_COUPLING,
+        1,
+        "integrated: the FMU integrates the shaft; prescribed: shaft motion from shaft.*_in",
+    );
+    t.enum_param(
+        Q::HousingCoupling,
+        "coupling.housing",
+        &BODY_COUPLING,
+        1,
+        "integrated: the FMU integrates the housing; prescribed: housing motion from housing.*_in",
+    );
     // --- calculated parameters -----------------------------------------------------------------
-    t.calculated(Q::HertzConstantUsed, "bearing.K_used", "N/m1.5", "Load-deflection constant K in use (given, or from eqs. 2-3)");
-    t.calculated(Q::DefectDepthUsed, "defect.depth_used", "m", "Defect depth Delta in use (given, or from eq. 19)");
+    t.calculated(
+        Q::HertzConstantUsed,
+        "bearing.K_used",
+        "N/m1.5",
+        "Load-deflection constant K in use (given, or from eqs. 2-3)",
+    );
+    t.calculated(
+        Q::DefectDepthUsed,
+        "defect.depth_used",
+        "m",
+        "Defect depth Delta in use (given, or from eq. 19)",
+    );
     // --- inputs ----------------------------------------------------------------------------------
-    t.input(Q::ShaftSpeed, "shaft.speed", DEFAULT_SPEED, "rad/s", Some("rpm"), "Shaft angular speed omega_s (the cage follows by eq. 6)");
-    t.input(Q::ShaftLoadX, "shaft.F_ext_x", 1000.0, "N", None, "External force on the shaft, X (the paper's radial load F)");
-    t.input(Q::ShaftLoadY, "shaft.F_ext_y", 0.0, "N", None, "External force on the shaft, Y");
-    t.input(Q::HousingLoadX, "housing.F_ext_x", 0.0, "N", None, "External force on the housing, X");
-    t.input(Q::HousingLoadY, "housing.F_ext_y", 0.0, "N", None, "External force on the housing, Y");
-    t.input(Q::ShaftXIn, "shaft.x_in", 0.0, "m", None, "Prescribed shaft X displacement at the communication point (coupling.shaft = prescribed)");
-    t.input(Q::ShaftYIn, "shaft.y_in", 0.0, "m", None, "Prescribed shaft Y displacement (coupling.shaft = prescribed)");
-    t.input(Q::ShaftVxIn, "shaft.vx_in", 0.0, "m/s", None, "Prescribed shaft X velocity, held over the step (coupling.shaft = prescribed)");
-    t.input(Q::ShaftVyIn, "shaft.vy_in", 0.0, "m/s", None, "Prescribed shaft Y velocity, held over the step (coupling.shaft = prescribed)");
-    t.input(Q::HousingXIn, "housing.x_in", 0.0, "m", None, "Prescribed housing X displacement (coupling.housing = prescribed)");
-    t.input(Q::HousingYIn, "housing.y_in", 0.0, "m", None, "Prescribed housing Y displacement (coupling.housing = prescribed)");
-    t.input(Q::HousingVxIn, "housing.vx_in", 0.0, "m/s", None, "Prescribed housing X velocity, held over the step (coupling.housing = prescribed)");
-    t.input(Q::HousingVyIn, "housing.vy_in", 0.0, "m/s", None, "Prescribed housing Y velocity, held over the step (coupling.housing = prescribed)");
+    t.input(
+        Q::ShaftSpeed,
+        "shaft.speed",
+        DEFAULT_SPEED,
+        "rad/s",
+        Some("rpm"),
+        "Shaft angular speed omega_s (the cage follows by eq. 6)",
+    );
+    t.input(
+        Q::ShaftLoadX,
+        "shaft.F_ext_x",
+        1000.0,
+        "N",
+        None,
+        "External force on the shaft, X (the paper's radial load F)",
+    );
+    t.input(
+        Q::ShaftLoadY,
+        "shaft.F_ext_y",
+        0.0,
+        "N",
+        None,
+        "External force on the shaft, Y",
+    );
+    t.input(
+        Q::HousingLoadX,
+        "housing.F_ext_x",
+        0.0,
+        "N",
+        None,
+        "External force on the housing, X",
+    );
+    t.input(
+        Q::HousingLoadY,
+        "housing.F_ext_y",
+        0.0,
+        "N",
+        None,
+        "External force on the housing, Y",
+    );
+    t.input(
+        Q::ShaftXIn,
+        "shaft.x_in",
+        0.0,
+        "m",
+        None,
+        "Prescribed shaft X displacement at the communication point (coupling.shaft = prescribed)",
+    );
+    t.input(
+        Q::ShaftYIn,
+        "shaft.y_in",
+        0.0,
+        "m",
+        None,
+        "Prescribed shaft Y displacement (coupling.shaft = prescribed)",
+    );
+    t.input(
+        Q::ShaftVxIn,
+        "shaft.vx_in",
+        0.0,
+        "m/s",
+        None,
+        "Prescribed shaft X velocity, held over the step (coupling.shaft = prescribed)",
+    );
+    t.input(
+        Q::ShaftVyIn,
+        "shaft.vy_in",
+        0.0,
+        "m/s",
+        None,
+        "Prescribed shaft Y velocity, held over the step (coupling.shaft = prescribed)",
+    );
+    t.input(
+        Q::HousingXIn,
+        "housing.x_in",
+        0.0,
+        "m",
+        None,
+        "Prescribed housing X displacement (coupling.housing = prescribed)",
+    );
+    t.input(
+        Q::HousingYIn,
+        "housing.y_in",
+        0.0,
+        "m",
+        None,
+        "Prescribed housing Y displacement (coupling.housing = prescribed)",
+    );
+    t.input(
+        Q::HousingVxIn,
+        "housing.vx_in",
+        0.0,
+        "m/s",
+        None,
+        "Prescribed housing X velocity, held over the step (coupling.housing = prescribed)",
+    );
+    t.input(
+        Q::HousingVyIn,
+        "housing.vy_in",
+        0.0,
+        "m/s",
+        None,
+        "Prescribed housing Y velocity, held over the step (coupling.housing = prescribed)",
+    );
     // --- outputs ---------------------------------------------------------------------------------
     use Quantity::*;
     let shaft_fx: &'static [Quantity] = &[ShaftLoadX, ShaftXIn, ShaftVxIn];
     let shaft_fy: &'static [Quantity] = &[ShaftLoadY, ShaftYIn, ShaftVyIn];
     let housing_fx: &'static [Quantity] = &[HousingLoadX, HousingXIn, HousingVxIn];
     let housing_fy: &'static [Quantity] = &[HousingLoadY, HousingYIn, HousingVyIn];
-    let prescribed_all: &'static [Quantity] = &[ShaftXIn, ShaftYIn, ShaftVxIn, ShaftVyIn, HousingXIn, HousingYIn, HousingVxIn, HousingVyIn];
+    let prescribed_all: &'static [Quantity] = &[
+        ShaftXIn,
+        ShaftYIn,
+        ShaftVxIn,
+        ShaftVyIn,
+        HousingXIn,
+        HousingYIn,
+        HousingVxIn,
+        HousingVyIn,
+    ];
     let speed: &'static [Quantity] = &[ShaftSpeed];
-    t.output(ShaftX, "shaft.x", "m", &[ShaftXIn, ShaftVxIn], "Shaft (inner race) X displacement x_s");
-    t.output(ShaftY, "shaft.y", "m", &[ShaftYIn, ShaftVyIn], "Shaft (inner race) Y displacement y_s");
+    t.output(
+        ShaftX,
+        "shaft.x",
+        "m",
+        &[ShaftXIn, ShaftVxIn],
+        "Shaft (inner race) X displacement x_s",
+    );
+    t.output(
+        ShaftY,
+        "shaft.y",
+        "m",
+        &[ShaftYIn, ShaftVyIn],
+        "Shaft (inner race) Y displacement y_s",
+    );
     t.output(ShaftVx, "shaft.vx", "m/s", &[ShaftVxIn], "Shaft X velocity");
     t.output(ShaftVy, "shaft.vy", "m/s", &[ShaftVyIn], "Shaft Y velocity");
-    t.output(ShaftAx, "shaft.ax", "m/s2", shaft_fx, "Shaft X acceleration from eq. (14) at the communication point");
-    t.output(ShaftAy, "shaft.ay", "m/s2", shaft_fy, "Shaft Y acceleration from eq. (15) at the communication point");
-    t.output(HousingX, "housing.x", "m", &[HousingXIn, HousingVxIn], "Housing (outer race) X displacement x_h");
-    t.output(HousingY, "housing.y", "m", &[HousingYIn, HousingVyIn], "Housing (outer race) Y displacement y_h");
-    t.output(HousingVx, "housing.vx", "m/s", &[HousingVxIn], "Housing X velocity");
-    t.output(HousingVy, "housing.vy", "m/s", &[HousingVyIn], "Housing Y velocity");
+    t.output(
+        ShaftAx,
+        "shaft.ax",
+        "m/s2",
+        shaft_fx,
+        "Shaft X acceleration from eq. (14) at the communication point",
+    );
+    t.output(
+        ShaftAy,
+        "shaft.ay",
+        "m/s2",
+        shaft_fy,
+        "Shaft Y acceleration from eq. (15) at the communication point",
+    );
+    t.output(
+        HousingX,
+        "housing.x",
+        "m",
+        &[HousingXIn, HousingVxIn],
+        "Housing (outer race) X displacement x_h",
+    );
+    t.output(
+        HousingY,
+        "housing.y",
+        "m",
+        &[HousingYIn, HousingVyIn],
+        "Housing (outer race) Y displacement y_h",
+    );
+    t.output(
+        HousingVx,
+        "housing.vx",
+        "m/s",
+        &[HousingVxIn],
+        "Housing X velocity",
+    );
+    t.output(
+        HousingVy,
+        "housing.vy",
+        "m/s",
+        &[HousingVyIn],
+        "Housing Y velocity",
+    );
     t.output(HousingAx, "housing.ax", "m/s2", housing_fx, "Housing X acceleration from eq. (16) at the communication point (what an accelerometer on the housing reads)");
-    t.output(HousingAy, "housing.ay", "m/s2", housing_fy, "Housing Y acceleration from eq. (17) at the communication point");
-    t.output(BearingFx, "bearing.Fx", "N", prescribed_all, "X force of the balls on the housing, sum Q_i cos phi_i (minus this acts on the shaft)");
-    t.output(BearingFy, "bearing.Fy", "N", prescribed_all, "Y force of the balls on the housing, sum Q_i sin phi_i (minus this acts on the shaft)");
-    t.output(QMax, "bearing.Q_max", "N", prescribed_all, "Largest ball load");
-    t.discrete_int_output(LoadedBalls, "bearing.n_loaded", prescribed_all, "Number of balls in contact (delta_i > 0)");
+    t.output(
+        HousingAy,
+        "housing.ay",
+        "m/s2",
+        housing_fy,
+        "Housing Y acceleration from eq. (17) at the communication point",
+    );
+    t.output(
+        BearingFx,
+        "bearing.Fx",
+        "N",
+        prescribed_all,
+        "X force of the balls on the housing, sum Q_i cos phi_i (minus this acts on the shaft)",
+    );
+    t.output(
+        BearingFy,
+        "bearing.Fy",
+        "N",
+        prescribed_all,
+        "Y force of the balls on the housing, sum Q_i sin phi_i (minus this acts on the shaft)",
+    );
+    t.output(
+        QMax,
+        "bearing.Q_max",
+        "N",
+        prescribed_all,
+        "Largest ball load",
+    );
+    t.discrete_int_output(
+        LoadedBalls,
+        "bearing.n_loaded",
+        prescribed_all,
+        "Number of balls in contact (delta_i > 0)",
+    );
     for k in 0..N_MAX {
         t.output_owned(
             BallLoad(k),
             format!("ball[{}].Q", k + 1),
             "N",
             prescribed_all,
-            format!("Load Q_{} of ball {} by eq. (1); 0 when k > bearing.Nb", k + 1, k + 1),
+            format!(
+                "Load Q_{} of ball {} by eq. (1); 0 when k > bearing.Nb",
+                k + 1,
+                k + 1
+            ),
         );
     }
-    t.output(ShaftAngle, "shaft.angle", "rad", &[], "Shaft angle theta_s (integral of shaft.speed), not wrapped");
-    t.output(CageAngle, "cage.angle", "rad", &[], "Cage angle theta_c (integral of the cage speed, eq. 6), not wrapped");
-    t.discrete_bool_output(DefectEngaged, "defect.engaged", &[], "True while a ball is inside the defect zone (eqs. 20-21)");
-    t.output(FreqFtf, "freq.FTF", "Hz", speed, "Fundamental train (cage) frequency at the current speed");
-    t.output(FreqBpfo, "freq.BPFO", "Hz", speed, "Ball pass frequency, outer race, at the current speed");
-    t.output(FreqBpfi, "freq.BPFI", "Hz", speed, "Ball pass frequency, inner race, at the current speed");
-    t.output(FreqBsf, "freq.BSF", "Hz", speed, "Ball spin frequency at the current speed");
+    t.output(
+        ShaftAngle,
+        "shaft.angle",
+        "rad",
+        &[],
+        "Shaft angle theta_s (integral of shaft.speed), not wrapped",
+    );
+    t.output(
+        CageAngle,
+        "cage.angle",
+        "rad",
+        &[],
+        "Cage angle theta_c (integral of the cage speed, eq. 6), not wrapped",
+    );
+    t.discrete_bool_output(
+        DefectEngaged,
+        "defect.engaged",
+        &[],
+        "True while a ball is inside the defect zone (eqs. 20-21)",
+    );
+    t.output(
+        FreqFtf,
+        "freq.FTF",
+        "Hz",
+        speed,
+        "Fundamental train (cage) frequency at the current speed",
+    );
+    t.output(
+        FreqBpfo,
+        "freq.BPFO",
+        "Hz",
+        speed,
+        "Ball pass frequency, outer race, at the current speed",
+    );
+    t.output(
+        FreqBpfi,
+        "freq.BPFI",
+        "Hz",
+        speed,
+        "Ball pass frequency, inner race, at the current speed",
+    );
+    t.output(
+        FreqBsf,
+        "freq.BSF",
+        "Hz",
+        speed,
+        "Ball spin frequency at the current speed",
+    );
     t.rows
 }
 
@@ -387,7 +869,12 @@ impl TableBuilder {
         self.rows.push(v);
     }
 
-    fn base(quantity: Quantity, name: Cow<'static, str>, ty: VarType, description: Cow<'static, str>) -> Variable {
+    fn base(
+        quantity: Quantity,
+        name: Cow<'static, str>,
+        ty: VarType,
+        description: Cow<'static, str>,
+    ) -> Variable {
         Variable {
             name,
             value_reference: 0,
@@ -407,7 +894,16 @@ impl TableBuilder {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn param(&mut self, q: Quantity, name: &'static str, start: f64, unit: &'static str, min: Option<f64>, max: Option<f64>, description: &'static str) {
+    fn param(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        start: f64,
+        unit: &'static str,
+        min: Option<f64>,
+        max: Option<f64>,
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Real, description.into());
         v.unit = (!unit.is_empty()).then_some(unit);
         v.start = Some(Start::Real(start));
@@ -416,7 +912,15 @@ impl TableBuilder {
         self.push(v);
     }
 
-    fn int_param(&mut self, q: Quantity, name: &'static str, start: i32, min: i32, max: i32, description: &'static str) {
+    fn int_param(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        start: i32,
+        min: i32,
+        max: i32,
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Integer, description.into());
         v.start = Some(Start::Integer(start));
         v.min = Some(f64::from(min));
@@ -424,7 +928,14 @@ impl TableBuilder {
         self.push(v);
     }
 
-    fn enum_param(&mut self, q: Quantity, name: &'static str, ty: &'static EnumType, start: i32, description: &'static str) {
+    fn enum_param(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        ty: &'static EnumType,
+        start: i32,
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Enumeration(ty), description.into());
         v.start = Some(Start::Integer(start));
         v.min = Some(1.0);
@@ -432,13 +943,25 @@ impl TableBuilder {
         self.push(v);
     }
 
-    fn bool_param(&mut self, q: Quantity, name: &'static str, start: bool, description: &'static str) {
+    fn bool_param(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        start: bool,
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Boolean, description.into());
         v.start = Some(Start::Boolean(start));
         self.push(v);
     }
 
-    fn calculated(&mut self, q: Quantity, name: &'static str, unit: &'static str, description: &'static str) {
+    fn calculated(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        unit: &'static str,
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Real, description.into());
         v.causality = Causality::CalculatedParameter;
         v.initial = Some(Initial::Calculated);
@@ -446,7 +969,15 @@ impl TableBuilder {
         self.push(v);
     }
 
-    fn input(&mut self, q: Quantity, name: &'static str, start: f64, unit: &'static str, display_unit: Option<&'static str>, description: &'static str) {
+    fn input(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        start: f64,
+        unit: &'static str,
+        display_unit: Option<&'static str>,
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Real, description.into());
         v.causality = Causality::Input;
         v.variability = Variability::Continuous;
@@ -457,11 +988,25 @@ impl TableBuilder {
         self.push(v);
     }
 
-    fn output(&mut self, q: Quantity, name: &'static str, unit: &'static str, feedthrough: &'static [Quantity], description: &'static str) {
-        self.output_owned(q, name.into(), unit, feedthrough, description.into());
+    fn output(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        unit: &'static str,
+        feedthrough: &'static [Quantity],
+        description: &'static str,
+    ) {
+        self.output_owned(q, name, unit, feedthrough, description);
     }
 
-    fn output_owned(&mut self, q: Quantity, name: impl Into<Cow<'static, str>>, unit: &'static str, feedthrough: &'static [Quantity], description: impl Into<Cow<'static, str>>) {
+    fn output_owned(
+        &mut self,
+        q: Quantity,
+        name: impl Into<Cow<'static, str>>,
+        unit: &'static str,
+        feedthrough: &'static [Quantity],
+        description: impl Into<Cow<'static, str>>,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Real, description.into());
         v.causality = Causality::Output;
         v.variability = Variability::Continuous;
@@ -471,7 +1016,13 @@ impl TableBuilder {
         self.push(v);
     }
 
-    fn discrete_int_output(&mut self, q: Quantity, name: &'static str, feedthrough: &'static [Quantity], description: &'static str) {
+    fn discrete_int_output(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        feedthrough: &'static [Quantity],
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Integer, description.into());
         v.causality = Causality::Output;
         v.variability = Variability::Discrete;
@@ -480,7 +1031,13 @@ impl TableBuilder {
         self.push(v);
     }
 
-    fn discrete_bool_output(&mut self, q: Quantity, name: &'static str, feedthrough: &'static [Quantity], description: &'static str) {
+    fn discrete_bool_output(
+        &mut self,
+        q: Quantity,
+        name: &'static str,
+        feedthrough: &'static [Quantity],
+        description: &'static str,
+    ) {
         let mut v = Self::base(q, name.into(), VarType::Boolean, description.into());
         v.causality = Causality::Output;
         v.variability = Variability::Discrete;
@@ -513,11 +1070,19 @@ mod tests {
         assert_eq!(names.len(), n);
         for v in variables() {
             if let Some(u) = v.unit {
-                assert!(UNITS.iter().any(|d| d.name == u), "{} uses undeclared unit {u}", v.name);
+                assert!(
+                    UNITS.iter().any(|d| d.name == u),
+                    "{} uses undeclared unit {u}",
+                    v.name
+                );
             }
             if let Some(du) = v.display_unit {
                 let unit = UNITS.iter().find(|d| Some(d.name) == v.unit).unwrap();
-                assert!(unit.display.iter().any(|d| d.name == du), "{}: display unit {du}", v.name);
+                assert!(
+                    unit.display.iter().any(|d| d.name == du),
+                    "{}: display unit {du}",
+                    v.name
+                );
             }
         }
     }

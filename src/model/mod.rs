@@ -10,7 +10,10 @@ const fn parse_n_max(s: Option<&str>) -> usize {
     let mut n = 0usize;
     let mut i = 0;
     while i < b.len() {
-        assert!(b[i].is_ascii_digit(), "BEARING_N_MAX must be a whole number");
+        assert!(
+            b[i].is_ascii_digit(),
+            "BEARING_N_MAX must be a whole number"
+        );
         n = n * 10 + (b[i] - b'0') as usize;
         i += 1;
     }
