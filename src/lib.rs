@@ -12,6 +12,7 @@
 //!   variable table, modelDescription, packaging, and a Rust importer for packaged FMUs.
 #![forbid(unsafe_op_in_unsafe_fn)]
 
+pub mod analysis;
 pub mod fmi;
 pub mod model;
 pub mod sim;

@@ -20,3 +20,23 @@ const fn parse_n_max(s: Option<&str>) -> usize {
     assert!(n >= 1 && n <= 64, "BEARING_N_MAX must be between 1 and 64");
     n
 }
+
+pub mod bearing;
+pub mod contact;
+pub mod defect;
+pub mod dynamics;
+pub mod elliptic;
+pub mod equilibrium;
+pub mod error;
+pub mod geometry;
+pub mod hertz;
+pub mod kinematics;
+pub mod params;
+
+pub use bearing::BearingModel;
+pub use defect::{DefectKind, DefectSpec};
+pub use dynamics::{Inputs, Motion, State};
+pub use error::{EquilibriumError, ModelError};
+pub use geometry::{Geometry, Material};
+pub use kinematics::DefectFrequencies;
+pub use params::{BearingParams, Coupling, Support};

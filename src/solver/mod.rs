@@ -1,1 +1,80 @@
+//! Integrators. One file per method behind the shared [`Integrator`] trait; the driver
+//! [`advance`] takes fixed steps and shortens the last one so that it never passes the requested
+//! time (a communication point in the FMU).
 
+pub mod rk4;
+
+pub use rk4::Rk4;
+
+use nalgebra::SVector;
+use thiserror::Error;
+
+/// A first-order system y' = f(t, y).
+pub trait OdeSystem<const N: usize> {
+    fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+/// One step of a one-step method.
+pub trait Integrator<const N: usize> {
+    /// The state after one step of size `h` from `(t, y)`.
+    fn step<S: OdeSystem<N>>(
+        &self,
+        system: &S,
+        t: f64,
+        y: &SVector<f64, N>,
+        h: f64,
+    ) -> SVector<f64, N>;
+}
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolverError {
+    #[error("the solution became non-finite at t = {t} s (state {index} = {value})")]
+    NonFinite { t: f64, index: usize, value: f64 },
+    #[error("invalid step size {h} s: it must be finite and > 0")]
+    InvalidStep { h: f64 },
+    #[error("cannot integrate from t = {from} s back to t = {to} s")]
+    Backwards { from: f64, to: f64 },
+}
+
+/// A step shorter than this fraction of `h_max` is merged into the previous one, so rounding in
+/// `t` never produces a sliver step.
+const SLIVER: f64 = 1e-9;
+
+/// Integrates from `(t, y)` to exactly `t_end` with steps of at most `h_max`; the last step is
+/// shortened to land on `t_end`. Returns the number of steps taken.
+pub fn advance<const N: usize, S: OdeSystem<N>, I: Integrator<N>>(
+    integrator: &I,
+    system: &S,
+    t: &mut f64,
+    y: &mut SVector<f64, N>,
+    t_end: f64,
+    h_max: f64,
+) -> Result<usize, SolverError> {
+    if !(h_max.is_finite() && h_max > 0.0) {
+        return Err(SolverError::InvalidStep { h: h_max });
+    }
+    if !(t_end >= *t) {
+        return Err(SolverError::Backwards {
+            from: *t,
+            to: t_end,
+        });
+    }
+    let mut steps = 0;
+    while *t < t_end {
+        let remaining = t_end - *t;
+        let last = remaining <= h_max * (1.0 + SLIVER);
+        let h = if last { remaining } else { h_max };
+        let next = integrator.step(system, *t, y, h);
+        if let Some(index) = next.iter().position(|v| !v.is_finite()) {
+            return Err(SolverError::NonFinite {
+                t: *t + h,
+                index,
+                value: next[index],
+            });
+        }
+        *y = next;
+        *t = if last { t_end } else { *t + h };
+        steps += 1;
+    }
+    Ok(steps)
+}

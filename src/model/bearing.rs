@@ -1,0 +1,116 @@
+//! The validated bearing model: parameters plus everything derived from them once (K, the
+//! defect depth and zone, the ball angle offsets), so the right-hand side does no set-up work.
+
+use super::defect::{Defect, DefectKind};
+use super::error::{check_range, ModelError};
+use super::hertz::{hertz_constants, HertzConstants};
+use super::kinematics::cage_ratio;
+use super::params::{BearingParams, HOUSING, SHAFT};
+use std::f64::consts::TAU;
+
+/// A bearing ready to simulate. Build it with [`BearingModel::new`], which validates everything.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BearingModel {
+    pub params: BearingParams,
+    /// The Hertz procedure's intermediate results; `None` when K was given directly.
+    pub hertz: Option<HertzConstants>,
+    /// K in use, N/m^n.
+    pub k: f64,
+    pub defect: Defect,
+    /// w_c / w_s of eq. (6).
+    pub cage_ratio: f64,
+    /// P_d / 2 of eq. (4).
+    pub(crate) half_clearance: f64,
+    /// n == 3/2 exactly: use delta * sqrt(delta) instead of powf.
+    pub(crate) three_halves: bool,
+    /// For ball i: (2 pi (i-1)/Nb + phi_0, its cosine, its sine) of eq. (5).
+    pub(crate) offsets: Vec<BallOffset>,
+    pub(crate) inv_shaft_mass: f64,
+    pub(crate) inv_housing_mass: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct BallOffset {
+    pub angle: f64,
+    pub cos: f64,
+    pub sin: f64,
+}
+
+impl BearingModel {
+    pub fn new(params: BearingParams) -> Result<Self, ModelError> {
+        let geometry = params.geometry.validated()?;
+        let material = params.material.validated()?;
+        check_range("bearing.n", params.exponent, 1.0, 2.0, "must be in [1, 2]")?;
+        check_range(
+            "bearing.K",
+            params.hertz_constant,
+            0.0,
+            f64::MAX,
+            "must be >= 0 (0 = from geometry)",
+        )?;
+        check_range(
+            "cage.phi0",
+            params.cage_phase,
+            -TAU,
+            TAU,
+            "must be in [-2 pi, 2 pi]",
+        )?;
+        params.shaft.validated(SHAFT)?;
+        params.housing.validated(HOUSING)?;
+        let defect = Defect::new(&params.defect, &geometry)?;
+        let (hertz, k) = if params.hertz_constant > 0.0 {
+            (None, params.hertz_constant)
+        } else {
+            let h = hertz_constants(&geometry, &material)?;
+            (Some(h), h.combined)
+        };
+        let nb = geometry.n_balls;
+        let offsets = (0..nb)
+            .map(|i| {
+                let angle = TAU * i as f64 / nb as f64 + params.cage_phase;
+                BallOffset {
+                    angle,
+                    cos: angle.cos(),
+                    sin: angle.sin(),
+                }
+            })
+            .collect();
+        Ok(Self {
+            params,
+            hertz,
+            k,
+            defect,
+            cage_ratio: cage_ratio(&geometry),
+            half_clearance: 0.5 * geometry.clearance,
+            three_halves: params.exponent == 1.5,
+            offsets,
+            inv_shaft_mass: 1.0 / params.shaft.mass,
+            inv_housing_mass: 1.0 / params.housing.mass,
+        })
+    }
+
+    pub fn n_balls(&self) -> usize {
+        self.offsets.len()
+    }
+
+    /// Hertz law of eq. (1) for a positive deflection.
+    #[inline(always)]
+    pub(crate) fn load(&self, delta: f64) -> f64 {
+        if self.three_halves {
+            self.k * delta * delta.sqrt()
+        } else {
+            self.k * delta.powf(self.params.exponent)
+        }
+    }
+
+    /// The potential energy K delta^(n+1)/(n+1) stored in one compressed ball.
+    pub(crate) fn contact_energy(&self, delta: f64) -> f64 {
+        let n = self.params.exponent;
+        self.k * delta.powf(n + 1.0) / (n + 1.0)
+    }
+
+    /// Does any defect exist?
+    pub fn has_defect(&self) -> bool {
+        self.defect.kind != DefectKind::None
+    }
+}

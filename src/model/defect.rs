@@ -1,0 +1,265 @@
+//! Local race defects, eqs. (18)-(21).
+//!
+//! A defect of width W is a rectangular dent of depth Delta: while a ball is inside the zone its
+//! deflection is reduced by Delta (eq. 11). The profile is the paper's: full depth across the
+//! zone. It makes the ball load jump at the zone edges, so results depend on the integration step
+//! unless the solver stops at the edges.
+
+use super::error::{check_range, ModelError};
+use super::geometry::Geometry;
+use std::f64::consts::{PI, TAU};
+
+/// Which race carries the defect.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DefectKind {
+    #[default]
+    None,
+    /// On the stationary outer race, at `angle` from +X (the load direction).
+    Outer,
+    /// On the inner race, rotating with the shaft, at `angle` from the shaft's zero mark.
+    Inner,
+}
+
+/// The defect as a user describes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefectSpec {
+    pub kind: DefectKind,
+    /// Width W along the race, m.
+    pub width: f64,
+    /// Centre angle alpha, rad.
+    pub angle: f64,
+    /// Depth Delta, m; 0 = from the width by eq. (19).
+    pub depth: f64,
+}
+
+impl Default for DefectSpec {
+    fn default() -> Self {
+        Self {
+            kind: DefectKind::None,
+            width: 0.6e-3,
+            angle: 0.0,
+            depth: 0.0,
+        }
+    }
+}
+
+/// The depth of eq. (19): Delta = D/2 - D/2 cos(phi_ball/2), phi_ball = W/(D/2), i.e. the sag of
+/// the ball (radius D/2) over a chord of width W.
+pub fn depth_from_width(ball_diameter: f64, width: f64) -> f64 {
+    0.5 * ball_diameter * (1.0 - (width / ball_diameter).cos())
+}
+
+/// Maps an angle to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    let w = (a + PI).rem_euclid(TAU) - PI;
+    if w == -PI {
+        PI
+    } else {
+        w
+    }
+}
+
+/// A validated defect, ready for the contact model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Defect {
+    pub kind: DefectKind,
+    /// Centre angle alpha, rad.
+    pub angle: f64,
+    /// Half angular width of the zone on its race: W/d_o (eq. 21) or W/d_i (eq. 20).
+    pub half_angle: f64,
+    /// Depth Delta in use, m.
+    pub depth: f64,
+}
+
+impl Defect {
+    pub fn new(spec: &DefectSpec, geometry: &Geometry) -> Result<Self, ModelError> {
+        let width = check_range(
+            "defect.width",
+            spec.width,
+            0.0,
+            10e-3,
+            "must be in [0, 10 mm]",
+        )?;
+        let angle = check_range(
+            "defect.angle",
+            spec.angle,
+            -TAU,
+            TAU,
+            "must be in [-2 pi, 2 pi]",
+        )?;
+        let given = check_range(
+            "defect.depth",
+            spec.depth,
+            0.0,
+            1e-3,
+            "must be in [0, 1 mm] (0 = eq. 19)",
+        )?;
+        if spec.kind != DefectKind::None && width <= 0.0 {
+            return Err(ModelError::OutOfRange {
+                field: "defect.width",
+                value: width,
+                requirement: "must be > 0 for an outer or inner defect",
+            });
+        }
+        if width >= geometry.ball_diameter {
+            return Err(ModelError::OutOfRange {
+                field: "defect.width",
+                value: width,
+                requirement: "must be smaller than the ball diameter bearing.D",
+            });
+        }
+        let race_diameter = match spec.kind {
+            DefectKind::Inner => geometry.inner_diameter,
+            _ => geometry.outer_diameter,
+        };
+        let depth = if given > 0.0 {
+            given
+        } else {
+            depth_from_width(geometry.ball_diameter, width)
+        };
+        Ok(Self {
+            kind: spec.kind,
+            angle,
+            half_angle: width / race_diameter,
+            depth: if spec.kind == DefectKind::None {
+                0.0
+            } else {
+                depth
+            },
+        })
+    }
+
+    /// The angle of the defect centre in the bearing's frame for a shaft angle theta_s.
+    #[inline]
+    pub fn centre(&self, shaft_angle: f64) -> f64 {
+        match self.kind {
+            DefectKind::Inner => shaft_angle + self.angle, // eq. (18)
+            _ => self.angle,
+        }
+    }
+
+    /// Is a ball at angle phi (rad, any turn) inside the zone centred at `centre`? Eqs. (20)-(21).
+    #[inline]
+    pub fn contains(&self, phi: f64, centre: f64) -> bool {
+        self.kind != DefectKind::None && wrap_angle(phi - centre).abs() <= self.half_angle
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn depths_of_the_papers_defects() {
+        let d = Geometry::default().ball_diameter;
+        assert!(
+            (depth_from_width(d, 0.6e-3) - 9.49e-6).abs() < 0.05e-6,
+            "{}",
+            depth_from_width(d, 0.6e-3)
+        );
+        assert!(
+            (depth_from_width(d, 2.0e-3) - 105.1e-6).abs() < 0.05e-6,
+            "{}",
+            depth_from_width(d, 2.0e-3)
+        );
+    }
+
+    #[test]
+    fn wrap_maps_into_the_half_open_interval() {
+        assert_eq!(wrap_angle(PI), PI);
+        assert_eq!(wrap_angle(-PI), PI);
+        assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+        assert!((wrap_angle(100.0 * TAU + 0.1) - 0.1).abs() < 1e-12);
+        assert!((wrap_angle(-100.0 * TAU - 0.1) + 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn zone_test_wraps_around_zero() {
+        let g = Geometry::default();
+        let spec = DefectSpec {
+            kind: DefectKind::Outer,
+            width: 2e-3,
+            angle: 0.0,
+            depth: 0.0,
+        };
+        let def = Defect::new(&spec, &g).unwrap();
+        let half = 2e-3 / g.outer_diameter;
+        assert!(def.contains(TAU - 0.5 * half, def.centre(0.0)));
+        assert!(def.contains(TAU * 7.0 + 0.5 * half, def.centre(0.0)));
+        assert!(!def.contains(1.5 * half, def.centre(0.0)));
+        // An outer defect at 320 degrees.
+        let at320 = Defect::new(
+            &DefectSpec {
+                angle: 320f64.to_radians(),
+                ..spec
+            },
+            &g,
+        )
+        .unwrap();
+        assert!(at320.contains((-40f64).to_radians(), at320.centre(5.0)));
+        // An inner defect moves with the shaft.
+        let inner = Defect::new(
+            &DefectSpec {
+                kind: DefectKind::Inner,
+                ..spec
+            },
+            &g,
+        )
+        .unwrap();
+        assert!(inner.contains(1.0, inner.centre(1.0)));
+        assert!(!inner.contains(1.0, inner.centre(0.0)));
+        // No defect contains nothing.
+        let none = Defect::new(&DefectSpec::default(), &g).unwrap();
+        assert!(!none.contains(0.0, none.centre(0.0)));
+        assert_eq!(none.depth, 0.0);
+    }
+
+    #[test]
+    fn bad_defects_are_named() {
+        let g = Geometry::default();
+        let bad = [
+            (
+                DefectSpec {
+                    kind: DefectKind::Outer,
+                    width: -1e-3,
+                    ..Default::default()
+                },
+                "defect.width",
+            ),
+            (
+                DefectSpec {
+                    kind: DefectKind::Outer,
+                    width: 0.0,
+                    ..Default::default()
+                },
+                "defect.width",
+            ),
+            (
+                DefectSpec {
+                    kind: DefectKind::Inner,
+                    width: f64::NAN,
+                    ..Default::default()
+                },
+                "defect.width",
+            ),
+            (
+                DefectSpec {
+                    angle: 10.0,
+                    ..Default::default()
+                },
+                "defect.angle",
+            ),
+            (
+                DefectSpec {
+                    depth: -1e-6,
+                    ..Default::default()
+                },
+                "defect.depth",
+            ),
+        ];
+        for (spec, field) in bad {
+            let msg = Defect::new(&spec, &g).unwrap_err().to_string();
+            assert!(msg.contains(field), "{msg}");
+        }
+    }
+}

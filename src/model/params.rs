@@ -1,0 +1,100 @@
+//! All physical parameters of the bearing system, with the defaults of `physics.md`.
+
+use super::defect::DefectSpec;
+use super::error::{check_non_negative, check_positive, ModelError};
+use super::geometry::{Geometry, Material};
+
+/// A lumped body on its support to ground (the paper's Fig. 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Support {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Stiffness to ground, N/m.
+    pub stiffness: f64,
+    /// Damping to ground, N s/m.
+    pub damping: f64,
+}
+
+/// Who owns the motion of a body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coupling {
+    /// The model integrates the body's equations of motion.
+    #[default]
+    Integrated,
+    /// The body's motion is given from outside: x = x_in + vx_in (t - t_k) over a step.
+    Prescribed,
+}
+
+/// Everything that defines the bearing system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BearingParams {
+    pub geometry: Geometry,
+    pub material: Material,
+    /// Load-deflection exponent n of eq. (1): 3/2 for balls, 10/9 for rollers.
+    pub exponent: f64,
+    /// K of eq. (1) given directly, N/m^n; 0 = computed from the geometry by eqs. (2)-(3).
+    pub hertz_constant: f64,
+    /// Shaft + inner race. Default: Table I mass; Sawalhi & Randall (2008) damping; k_s = 0 so
+    /// that the bearing, not the shaft support, carries the load (see `physics.md`).
+    pub shaft: Support,
+    /// Housing + outer race. Default: Table I mass; Sawalhi & Randall (2008) pedestal.
+    pub housing: Support,
+    pub defect: DefectSpec,
+    /// Initial angle phi_0 of ball 1 from +X (eq. 5), rad.
+    pub cage_phase: f64,
+    pub shaft_coupling: Coupling,
+    pub housing_coupling: Coupling,
+}
+
+impl Default for BearingParams {
+    fn default() -> Self {
+        Self {
+            geometry: Geometry::default(),
+            material: Material::default(),
+            exponent: 1.5,
+            hertz_constant: 0.0,
+            shaft: Support {
+                mass: 5.26,
+                stiffness: 0.0,
+                damping: 1376.8,
+            },
+            housing: Support {
+                mass: 1.0,
+                stiffness: 15.1e6,
+                damping: 2210.7,
+            },
+            defect: DefectSpec::default(),
+            cage_phase: 0.0,
+            shaft_coupling: Coupling::Integrated,
+            housing_coupling: Coupling::Integrated,
+        }
+    }
+}
+
+impl Support {
+    pub(crate) fn validated(self, prefix: Prefix) -> Result<Self, ModelError> {
+        check_positive(prefix.mass, self.mass)?;
+        check_non_negative(prefix.stiffness, self.stiffness)?;
+        check_non_negative(prefix.damping, self.damping)?;
+        Ok(self)
+    }
+}
+
+/// The field names of one body's support.
+#[derive(Clone, Copy)]
+pub(crate) struct Prefix {
+    pub mass: &'static str,
+    pub stiffness: &'static str,
+    pub damping: &'static str,
+}
+
+pub(crate) const SHAFT: Prefix = Prefix {
+    mass: "shaft.m",
+    stiffness: "shaft.k",
+    damping: "shaft.c",
+};
+pub(crate) const HOUSING: Prefix = Prefix {
+    mass: "housing.m",
+    stiffness: "housing.k",
+    damping: "housing.c",
+};
