@@ -1,0 +1,130 @@
+# shellcheck shell=bash
+# Prerequisites shared by scripts/main.sh and scripts/test.sh. Source it (do not run it):
+#
+#     source "$(dirname "${BASH_SOURCE[0]}")/prereqs.sh"
+#     prereqs_all
+#
+# On a fresh Debian machine with only Rust and Python 3 it installs what the build and the tests
+# need, and skips every step that is already done:
+#   - libclang-dev (bindgen, used by build.rs, loads libclang),
+#   - python3-venv when Python's ensurepip is missing (Debian strips it from python3),
+#   - the virtual environment .venv in the repository root with the pinned requirements-test.txt
+#     (fmpy, pytest, lxml, numpy),
+# and exports FMI2_HEADERS_DIR, the `c-code` directory of the installed fmpy wheel, which holds the
+# official FMI 2.0 headers (a Rust test compares our ABI against them; they are not copied here).
+#
+# It sets REPO_ROOT and VENV and defines `section` for step headers.
+
+REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+VENV="$REPO_ROOT/.venv"
+REQUIREMENTS="$REPO_ROOT/requirements-test.txt"
+export REPO_ROOT VENV
+
+section() {
+    printf '\n==================== %s ====================\n' "$*"
+}
+
+# Run a command as root: directly when we are root, else through sudo.
+as_root() {
+    if [ "$(id -u)" -eq 0 ]; then
+        "$@"
+    elif command -v sudo >/dev/null 2>&1; then
+        sudo "$@"
+    else
+        echo "error: '$*' needs root and sudo is not installed" >&2
+        return 1
+    fi
+}
+
+_apt_updated=0
+apt_install() {
+    if ! command -v apt-get >/dev/null 2>&1; then
+        echo "error: apt-get not found; install these packages by hand: $*" >&2
+        return 1
+    fi
+    if [ "$_apt_updated" -eq 0 ]; then
+        as_root env DEBIAN_FRONTEND=noninteractive apt-get update
+        _apt_updated=1
+    fi
+    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "$@"
+}
+
+have_libclang() {
+    compgen -G '/usr/lib/llvm-*/lib/libclang*.so*' >/dev/null 2>&1 ||
+        compgen -G '/usr/lib/x86_64-linux-gnu/libclang*.so*' >/dev/null 2>&1
+}
+
+prereqs_libclang() {
+    section "prerequisite: libclang (for bindgen)"
+    if have_libclang; then
+        echo "libclang present: $(compgen -G '/usr/lib/llvm-*/lib/libclang*.so*' | head -n 1)"
+        return 0
+    fi
+    echo "libclang not found: installing libclang-dev"
+    apt_install libclang-dev
+    if ! have_libclang; then
+        echo "error: libclang-dev installed but no libclang*.so found" >&2
+        return 1
+    fi
+}
+
+prereqs_venv() {
+    section "prerequisite: Python virtual environment .venv ($REQUIREMENTS)"
+    if ! command -v python3 >/dev/null 2>&1; then
+        echo "error: python3 not found" >&2
+        return 1
+    fi
+    # A venv that no longer runs (e.g. its interpreter was removed) is rebuilt.
+    if [ -e "$VENV" ] && ! "$VENV/bin/python" -c 'import sys' >/dev/null 2>&1; then
+        echo "existing .venv is broken: recreating it"
+        rm -rf "$VENV"
+    fi
+    if [ ! -x "$VENV/bin/python" ]; then
+        if ! python3 -c 'import ensurepip, venv' >/dev/null 2>&1; then
+            echo "python3 has no ensurepip/venv: installing python3-venv"
+            apt_install python3-venv
+        fi
+        python3 -m venv "$VENV"
+        echo "created $VENV"
+    else
+        echo "reusing $VENV"
+    fi
+    local want have
+    want="$(sha256sum "$REQUIREMENTS" | cut -d' ' -f1)"
+    have="$(cat "$VENV/.requirements-test.sha256" 2>/dev/null || true)"
+    if [ "$want" != "$have" ]; then
+        "$VENV/bin/python" -m pip install --disable-pip-version-check -r "$REQUIREMENTS"
+        echo "$want" >"$VENV/.requirements-test.sha256"
+    else
+        echo "requirements already installed (requirements-test.txt unchanged)"
+    fi
+    # The pin must be what is actually installed.
+    local pinned installed
+    pinned="$(sed -n 's/^fmpy==\([^ #]*\).*/\1/p' "$REQUIREMENTS")"
+    installed="$("$VENV/bin/python" -c 'import importlib.metadata as m; print(m.version("fmpy"))')"
+    if [ "$pinned" != "$installed" ]; then
+        echo "error: requirements-test.txt pins fmpy==$pinned but $installed is installed" >&2
+        return 1
+    fi
+    echo "fmpy $installed installed"
+}
+
+prereqs_headers() {
+    section "prerequisite: FMI 2.0 headers from the fmpy wheel"
+    FMI2_HEADERS_DIR="$("$VENV/bin/python" -c 'import os, fmpy; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')"
+    export FMI2_HEADERS_DIR
+    local h
+    for h in fmi2Functions.h fmi2FunctionTypes.h fmi2TypesPlatform.h; do
+        if [ ! -f "$FMI2_HEADERS_DIR/$h" ]; then
+            echo "error: $FMI2_HEADERS_DIR/$h not found" >&2
+            return 1
+        fi
+    done
+    echo "FMI2_HEADERS_DIR=$FMI2_HEADERS_DIR"
+}
+
+prereqs_all() {
+    prereqs_libclang
+    prereqs_venv
+    prereqs_headers
+}

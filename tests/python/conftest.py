@@ -1,0 +1,85 @@
+"""Fixtures of the FMU-level tests: the packaged FMU, the native CLI, a scratch directory, and the
+runs that several tests share (each simulated once per session)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+
+import fmu_helpers as H
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="session")
+def fmu_path() -> Path:
+    """The FMU under test: $BEARING_FMU, else fmu-out/DeepGrooveBallBearing.fmu."""
+    env = os.environ.get("BEARING_FMU")
+    path = Path(env) if env else REPO_ROOT / "fmu-out" / f"{H.MODEL_IDENTIFIER}.fmu"
+    if not path.is_file():
+        pytest.fail(
+            f"FMU not found: {path}. Build it with `cargo run --release --bin bearing -- package` "
+            "(scripts/test.sh does) or point BEARING_FMU at one.",
+            pytrace=False,
+        )
+    return path
+
+
+@pytest.fixture(scope="session")
+def bearing_cli() -> Path:
+    """The native CLI: $BEARING_CLI, else target/release/bearing."""
+    env = os.environ.get("BEARING_CLI")
+    path = Path(env) if env else REPO_ROOT / "target" / "release" / "bearing"
+    if not (path.is_file() and os.access(path, os.X_OK)):
+        pytest.fail(
+            f"native CLI not found: {path}. Build it with `cargo build --release`.", pytrace=False
+        )
+    return path
+
+
+@pytest.fixture(scope="session")
+def work_dir(tmp_path_factory) -> Path:
+    """A scratch directory shared by the session (CSV files, serialized states)."""
+    return tmp_path_factory.mktemp("bearing")
+
+
+@pytest.fixture(scope="session")
+def model_description(fmu_path):
+    return read_model_description(str(fmu_path), validate=True)
+
+
+OUTER_STOP, OUTER_DT = H.OUTER_STOP, H.OUTER_DT
+
+
+@pytest.fixture(scope="session")
+def outer_fmpy(fmu_path):
+    """fmpy.simulate_fmu of the outer-defect run, as name -> column."""
+    result = simulate_fmu(
+        str(fmu_path),
+        start_time=0.0,
+        stop_time=OUTER_STOP,
+        output_interval=OUTER_DT,
+        start_values=dict(H.OUTER_DEFECT),
+    )
+    return H.result_to_columns(result)
+
+
+@pytest.fixture(scope="session")
+def outer_cli(bearing_cli, work_dir):
+    """The same run through the native CLI, as (header, name -> column)."""
+    return H.run_cli(
+        bearing_cli,
+        work_dir / "outer_cli.csv",
+        stop_time=OUTER_STOP,
+        output_interval=OUTER_DT,
+        start_time=0.0,
+        sets=dict(H.OUTER_DEFECT),
+    )
+
+
+def finite(col) -> bool:
+    return bool(np.all(np.isfinite(col)))

@@ -1,0 +1,277 @@
+"""Helpers shared by the FMU-level tests (and by the child process of the state test).
+
+Everything here addresses variables by name, never by value reference: the value references come
+from the FMU's own modelDescription.xml as fmpy reads it.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+MODEL_IDENTIFIER = "DeepGrooveBallBearing"
+
+# DefectKind enumeration items (fmi.md): 1 none, 2 outer, 3 inner.
+DEFECT_NONE, DEFECT_OUTER, DEFECT_INNER = 1, 2, 3
+
+RPM = math.pi / 30.0  # rad/s per rpm
+
+# The paper's large defect. Both widths of the paper give an outer-race impulse at BPFO; the 2 mm
+# one (the ball loses contact inside the zone) gives the clearest squared-envelope line, with the
+# fundamental ahead of its harmonics by ~15 % at 600 rpm and ~25 % at 1500 rpm in a prototype of
+# physics.md's equations (0.6 mm: ~4 % at 600 rpm).
+OUTER_DEFECT = {"defect.kind": DEFECT_OUTER, "defect.width": 2.0e-3, "defect.angle": 0.0}
+
+# The outer-defect run shared by the spectrum and the native-vs-fmpy tests: 1 s at a 1 ms output
+# interval (samples at 1 kHz).
+OUTER_STOP = 1.0
+OUTER_DT = 1e-3
+
+
+def output_names(md) -> list[str]:
+    """Every output variable's name, in modelDescription order."""
+    return [v.name for v in md.modelVariables if v.causality == "output"]
+
+
+def variable(md, name):
+    for v in md.modelVariables:
+        if v.name == name:
+            return v
+    raise KeyError(f"no variable {name!r} in the FMU's modelDescription.xml")
+
+
+def start_value(md, name) -> float:
+    """The declared start value of a variable as a number (Booleans as 0/1)."""
+    v = variable(md, name)
+    if v.start is None:
+        raise ValueError(f"{name} has no start value")
+    s = str(v.start).strip()
+    if v.type == "Boolean":
+        return 1.0 if s in ("true", "1") else 0.0
+    return float(s)
+
+
+def bpfo_factor(md) -> float:
+    """BPFO per unit shaft speed (Hz per rad/s): Nb/2 (1 - D/d_m) / (2 pi), from the declared
+    defaults (contact angle 0, physics.md)."""
+    nb = start_value(md, "bearing.Nb")
+    d = start_value(md, "bearing.D")
+    dm = start_value(md, "bearing.d_m")
+    return nb / 2.0 * (1.0 - d / dm) / (2.0 * math.pi)
+
+
+def result_to_columns(result) -> dict[str, np.ndarray]:
+    """fmpy's structured result as name -> float64 column (Integers and Booleans are exact)."""
+    return {name: np.asarray(result[name], dtype=np.float64) for name in result.dtype.names}
+
+
+# --------------------------------------------------------------------------------------------
+# spectra
+
+
+def hann_amplitude_spectrum(t, x, t_from, t_to):
+    """One-sided amplitude spectrum of x over samples t_from <= t < t_to, mean removed, periodic
+    Hann window, scaled so that a sine of amplitude A on a bin reads A.
+
+    Returns (f, A, df)."""
+    t = np.asarray(t, dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    dt = float(np.median(np.diff(t)))
+    sel = (t >= t_from - 1e-6 * dt) & (t < t_to - 1e-6 * dt)
+    ts, xs = t[sel], x[sel]
+    n = xs.size
+    if n < 16:
+        raise ValueError(f"only {n} samples in [{t_from}, {t_to})")
+    steps = np.diff(ts)
+    if not np.allclose(steps, dt, rtol=1e-9, atol=0.0):
+        raise ValueError("samples are not equidistant")
+    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)
+    spec = 2.0 * np.abs(np.fft.rfft((xs - xs.mean()) * w)) / w.sum()
+    f = np.fft.rfftfreq(n, dt)
+    return f, spec, 1.0 / (n * dt)
+
+
+def spectrum_peak(t, x, t_from, t_to, f_lo, f_hi):
+    """(frequency of the largest amplitude in f_lo <= f <= f_hi, bin width, f, A)."""
+    f, a, df = hann_amplitude_spectrum(t, x, t_from, t_to)
+    band = (f >= f_lo) & (f <= f_hi)
+    if not band.any():
+        raise ValueError("empty band")
+    i = np.flatnonzero(band)[np.argmax(a[band])]
+    return float(f[i]), df, f, a
+
+
+def top_lines(f, a, f_lo, f_hi, k=5):
+    band = np.flatnonzero((f >= f_lo) & (f <= f_hi))
+    order = band[np.argsort(a[band])[::-1][:k]]
+    return [(round(float(f[i]), 3), float(a[i])) for i in order]
+
+
+# --------------------------------------------------------------------------------------------
+# the native CLI
+
+
+def run_cli(cli: Path, out_csv: Path, stop_time, output_interval, start_time=None, sets=None):
+    """Run `bearing simulate` and return its CSV as (header, name -> column)."""
+    cmd = [str(cli), "simulate"]
+    for name, value in (sets or {}).items():
+        cmd += ["--set", f"{name}={value!r}" if isinstance(value, float) else f"{name}={value}"]
+    if start_time is not None:
+        cmd += ["--start-time", repr(float(start_time))]
+    cmd += [
+        "--stop-time",
+        repr(float(stop_time)),
+        "--output-interval",
+        repr(float(output_interval)),
+        "--out",
+        str(out_csv),
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    if proc.returncode != 0:
+        raise AssertionError(
+            f"{' '.join(cmd)} exited {proc.returncode}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
+        )
+    return read_csv(out_csv)
+
+
+def _csv_number(s: str) -> float:
+    s = s.strip()
+    low = s.lower()
+    if low == "true":
+        return 1.0
+    if low == "false":
+        return 0.0
+    return float(s)  # Rust's shortest round-trip format parses to the same double
+
+
+def read_csv(path: Path):
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise AssertionError(f"{path} is empty")
+    header = [h.strip() for h in rows[0]]
+    body = [r for r in rows[1:] if r]
+    for i, r in enumerate(body):
+        if len(r) != len(header):
+            raise AssertionError(f"{path}: row {i + 1} has {len(r)} fields, header has {len(header)}")
+    data = np.array([[_csv_number(v) for v in r] for r in body], dtype=np.float64).reshape(
+        len(body), len(header)
+    )
+    return header, {name: data[:, j] for j, name in enumerate(header)}
+
+
+# --------------------------------------------------------------------------------------------
+# driving the FMU directly through fmpy's FMU2Slave
+
+
+class Slave:
+    """One instance of the FMU, driven call by call through fmpy.fmi2.FMU2Slave.
+
+    Communication points are t_n = t0 + n*h (the formula of fmpy's simulate_fmu and of the native
+    CLI); before each doStep the inputs given by `inputs(t_n)` are set, as a master does."""
+
+    def __init__(self, fmu_path, instance_name="bearing"):
+        self.md = read_model_description(str(fmu_path))
+        self.unzipdir = extract(str(fmu_path))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.unzipdir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        self.fmu.instantiate()
+        self.outputs = output_names(self.md)
+        self._groups = {}
+        for i, name in enumerate(self.outputs):
+            v = self.vars[name]
+            kind = "Integer" if v.type == "Enumeration" else v.type
+            self._groups.setdefault(kind, ([], []))
+            self._groups[kind][0].append(i)
+            self._groups[kind][1].append(v.valueReference)
+
+    # values -----------------------------------------------------------------------------------
+    def set(self, values: dict):
+        for name, value in values.items():
+            v = self.vars[name]
+            vr = [v.valueReference]
+            if v.type == "Real":
+                self.fmu.setReal(vr, [float(value)])
+            elif v.type in ("Integer", "Enumeration"):
+                self.fmu.setInteger(vr, [int(value)])
+            elif v.type == "Boolean":
+                self.fmu.setBoolean(vr, [bool(value)])
+            else:
+                raise TypeError(f"{name}: unsupported type {v.type}")
+
+    def get(self, name) -> float:
+        v = self.vars[name]
+        vr = [v.valueReference]
+        if v.type == "Real":
+            return float(self.fmu.getReal(vr)[0])
+        if v.type in ("Integer", "Enumeration"):
+            return float(self.fmu.getInteger(vr)[0])
+        if v.type == "Boolean":
+            return 1.0 if self.fmu.getBoolean(vr)[0] else 0.0
+        raise TypeError(f"{name}: unsupported type {v.type}")
+
+    def read_outputs(self) -> np.ndarray:
+        row = np.empty(len(self.outputs), dtype=np.float64)
+        for kind, (idx, vrs) in self._groups.items():
+            if kind == "Real":
+                vals = self.fmu.getReal(vrs)
+            elif kind == "Integer":
+                vals = self.fmu.getInteger(vrs)
+            elif kind == "Boolean":
+                vals = [1.0 if b else 0.0 for b in self.fmu.getBoolean(vrs)]
+            else:
+                raise TypeError(kind)
+            row[idx] = vals
+        return row
+
+    # life cycle ---------------------------------------------------------------------------------
+    def initialize(self, start_values=None, t0=0.0, stop_time=None, inputs=None):
+        """setupExperiment, start values, enter/exit initialization mode (inputs(t0) set inside)."""
+        self.fmu.setupExperiment(startTime=t0, stopTime=stop_time)
+        self.set(start_values or {})
+        self.fmu.enterInitializationMode()
+        if inputs is not None:
+            self.set(inputs(t0))
+        self.fmu.exitInitializationMode()
+
+    def run(self, n_from, n_to, h, t0=0.0, inputs=None) -> np.ndarray:
+        """Step from t_{n_from} to t_{n_to}; rows = outputs at t_{n_from+1} .. t_{n_to}."""
+        rows = np.empty((n_to - n_from, len(self.outputs)), dtype=np.float64)
+        for j, n in enumerate(range(n_from, n_to)):
+            t = t0 + n * h
+            t_next = t0 + (n + 1) * h
+            if inputs is not None:
+                self.set(inputs(t))
+            self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=t_next - t)
+            rows[j] = self.read_outputs()
+        return rows
+
+    def free(self):
+        try:
+            self.fmu.freeInstance()  # also unloads the library
+        finally:
+            shutil.rmtree(self.unzipdir, ignore_errors=True)
+
+
+# The run used by the FMU-state tests: outer defect, a slowly rising speed set at every
+# communication point, h = 1 ms, state taken at t = 0.1 s, continued to 0.2 s.
+STATE_H = 1e-3
+STATE_N_SNAPSHOT = 100
+STATE_N_END = 200
+STATE_START_VALUES = dict(OUTER_DEFECT, **{"bearing.Pd": 30e-6})
+
+
+def state_inputs(t):
+    return {"shaft.speed": 1500.0 * RPM * (1.0 + 0.2 * t), "shaft.F_ext_x": 1000.0 + 500.0 * t}
