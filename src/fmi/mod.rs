@@ -1,6 +1,10 @@
 //! The FMI 2.0 Co-Simulation boundary. Everything `unsafe` in the crate lives below here.
 
 pub mod bindings;
+pub mod documentation;
+pub mod log_categories;
+pub mod model_description;
+pub mod package;
 pub mod variables;
 
 /// The FMU's `modelIdentifier`: the name of the `.fmu`, of the shared library inside it and the

@@ -1,0 +1,376 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="DeepGrooveBallBearing"
+  guid="{c7eb8335-4eaa-47a5-1f57-cc05fa84a43b}"
+  description="Deep-groove ball bearing (6206) with radial clearance and local race defects: 2-DOF shaft and housing coupled by Hertzian ball contacts, after Rehab, Tian, Ball and Gu (ICAC 2015)"
+  version="0.1.0"
+  license="MIT OR Apache-2.0"
+  generationTool="bearing-fmu 0.1.0"
+  variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="DeepGrooveBallBearing" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false" />
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1" />
+      <DisplayUnit name="mm" factor="1000" offset="0" />
+      <DisplayUnit name="um" factor="1e6" offset="0" />
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1" />
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2" />
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2" />
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1" />
+      <DisplayUnit name="deg" factor="57.29577951308232" offset="0" />
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1" />
+      <DisplayUnit name="rpm" factor="9.549296585513721" offset="0" />
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1" />
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1" />
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2" />
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1" />
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2" />
+      <DisplayUnit name="GPa" factor="1e-9" offset="0" />
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1" />
+      <DisplayUnit name="us" factor="1e6" offset="0" />
+    </Unit>
+    <Unit name="N/m1.5" />
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="DefectKind" description="Where the local race defect is">
+      <Enumeration>
+        <Item name="none" value="1" description="No defect (baseline)" />
+        <Item name="outer" value="2" description="Defect on the stationary outer race, at angle defect.angle from +X" />
+        <Item name="inner" value="3" description="Defect on the rotating inner race, at angle defect.angle from the shaft's zero mark" />
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="BodyCoupling" description="Who owns the motion of a body">
+      <Enumeration>
+        <Item name="integrated" value="1" description="The FMU integrates the body's equations of motion" />
+        <Item name="prescribed" value="2" description="The body's motion comes from the *_in inputs (another model owns it)" />
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Why a call returned fmi2Error or fmi2Fatal (illegal call sequence, rejected value, caught panic)" />
+    <Category name="logStatusWarning" description="Why a call returned fmi2Warning" />
+    <Category name="logEvents" description="Discrete changes: a ball entering or leaving the defect zone, the number of loaded balls changing" />
+    <Category name="logCalls" description="Every FMI function call with its arguments (like fmpy's call logger)" />
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="0.36" stepSize="0.0001" />
+  <ModelVariables>
+    <ScalarVariable name="bearing.D" valueReference="1" description="Ball diameter D (Table I)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.00948" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.d_m" valueReference="2" description="Pitch diameter d_m (Table I); must equal (d_i + d_o)/2 within 1 %" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.04696" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.d_i" valueReference="3" description="Inner race (groove bottom) diameter d_i (Table I)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.03748" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.d_o" valueReference="4" description="Outer race (groove bottom) diameter d_o (Table I); d_o - d_i must equal 2 D within 1 %" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.05645" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.Nb" valueReference="5" description="Number of balls N_b (Table I); at most N_MAX of this build (ball[k].Q outputs)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="9" start="9" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.f_i" valueReference="6" description="Inner groove curvature ratio f_i = r_groove/D (not in the paper; typical deep-groove value); must be &gt; 0.5" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="1" start="0.52" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.f_o" valueReference="7" description="Outer groove curvature ratio f_o = r_groove/D (not in the paper; typical deep-groove value); must be &gt; 0.5" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="1" start="0.52" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.Pd" valueReference="8" description="Diametral (radial internal) clearance P_d (Table I p_d); negative = preload, &gt;= -50 um" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-5e-5" max="0.001" start="1e-5" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.E" valueReference="9" description="Young's modulus E of balls and races (Table I)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0" start="2.1e11" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.nu" valueReference="10" description="Poisson's ratio nu (Table I)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="0.5" start="0.3" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.n" valueReference="11" description="Load-deflection exponent n of eq. (1): 3/2 for balls, 10/9 for rollers" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1" max="2" start="1.5" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.K" valueReference="12" description="Load-deflection constant K of eq. (1); 0 = computed from geometry by eqs. (2)-(3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m1.5" min="0" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.m" valueReference="13" description="Shaft + inner race mass M_s (Table I)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="5.26" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.k" valueReference="14" description="Shaft support stiffness to ground k_s (0: the bearing carries the load)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.c" valueReference="15" description="Shaft support damping c_s (Sawalhi &amp; Randall 2008)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="1376.8" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.m" valueReference="16" description="Housing + outer race mass M_h (Table I)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="1" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.k" valueReference="17" description="Housing (pedestal) stiffness to ground k_h (Sawalhi &amp; Randall 2008)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="1.51e7" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.c" valueReference="18" description="Housing (pedestal) damping c_h (Sawalhi &amp; Randall 2008)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="2210.7" />
+    </ScalarVariable>
+    <ScalarVariable name="defect.kind" valueReference="19" description="Defect location: none, outer or inner race" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="DefectKind" min="1" max="3" start="1" />
+    </ScalarVariable>
+    <ScalarVariable name="defect.width" valueReference="20" description="Defect width W along the race (paper: 0.6 mm small, 2.0 mm large)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="0.01" start="0.0006" />
+    </ScalarVariable>
+    <ScalarVariable name="defect.angle" valueReference="21" description="Defect centre angle: outer race from +X (the load direction), inner race from the shaft's zero mark" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="defect.depth" valueReference="22" description="Defect depth Delta; 0 = from the width by eq. (19)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" max="0.001" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="cage.phi0" valueReference="23" description="Initial angle phi_0 of ball 1 from +X (eq. 5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="solver.step" valueReference="24" description="Internal fixed integration step of the RK4 solver (paper: 6 us); the last step before a communication point is shortened" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-8" max="0.001" start="6e-6" />
+    </ScalarVariable>
+    <ScalarVariable name="init.equilibrium" valueReference="25" description="false: start at rest at zero displacement (the paper); true: start at rest in static equilibrium under the initial loads" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false" />
+    </ScalarVariable>
+    <ScalarVariable name="coupling.shaft" valueReference="26" description="integrated: the FMU integrates the shaft; prescribed: shaft motion from shaft.*_in" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="BodyCoupling" min="1" max="2" start="1" />
+    </ScalarVariable>
+    <ScalarVariable name="coupling.housing" valueReference="27" description="integrated: the FMU integrates the housing; prescribed: housing motion from housing.*_in" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="BodyCoupling" min="1" max="2" start="1" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.K_used" valueReference="28" description="Load-deflection constant K in use (given, or from eqs. 2-3)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="N/m1.5" />
+    </ScalarVariable>
+    <ScalarVariable name="defect.depth_used" valueReference="29" description="Defect depth Delta in use (given, or from eq. 19)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.speed" valueReference="30" description="Shaft angular speed omega_s (the cage follows by eq. 6)" causality="input" variability="continuous">
+      <Real unit="rad/s" displayUnit="rpm" start="157.07963267948966" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.F_ext_x" valueReference="31" description="External force on the shaft, X (the paper's radial load F)" causality="input" variability="continuous">
+      <Real unit="N" start="1000" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.F_ext_y" valueReference="32" description="External force on the shaft, Y" causality="input" variability="continuous">
+      <Real unit="N" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.F_ext_x" valueReference="33" description="External force on the housing, X" causality="input" variability="continuous">
+      <Real unit="N" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.F_ext_y" valueReference="34" description="External force on the housing, Y" causality="input" variability="continuous">
+      <Real unit="N" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.x_in" valueReference="35" description="Prescribed shaft X displacement at the communication point (coupling.shaft = prescribed)" causality="input" variability="continuous">
+      <Real unit="m" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.y_in" valueReference="36" description="Prescribed shaft Y displacement (coupling.shaft = prescribed)" causality="input" variability="continuous">
+      <Real unit="m" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.vx_in" valueReference="37" description="Prescribed shaft X velocity, held over the step (coupling.shaft = prescribed)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.vy_in" valueReference="38" description="Prescribed shaft Y velocity, held over the step (coupling.shaft = prescribed)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.x_in" valueReference="39" description="Prescribed housing X displacement (coupling.housing = prescribed)" causality="input" variability="continuous">
+      <Real unit="m" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.y_in" valueReference="40" description="Prescribed housing Y displacement (coupling.housing = prescribed)" causality="input" variability="continuous">
+      <Real unit="m" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.vx_in" valueReference="41" description="Prescribed housing X velocity, held over the step (coupling.housing = prescribed)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.vy_in" valueReference="42" description="Prescribed housing Y velocity, held over the step (coupling.housing = prescribed)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.x" valueReference="43" description="Shaft (inner race) X displacement x_s" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.y" valueReference="44" description="Shaft (inner race) Y displacement y_s" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.vx" valueReference="45" description="Shaft X velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.vy" valueReference="46" description="Shaft Y velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.ax" valueReference="47" description="Shaft X acceleration from eq. (14) at the communication point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.ay" valueReference="48" description="Shaft Y acceleration from eq. (15) at the communication point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.x" valueReference="49" description="Housing (outer race) X displacement x_h" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.y" valueReference="50" description="Housing (outer race) Y displacement y_h" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.vx" valueReference="51" description="Housing X velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.vy" valueReference="52" description="Housing Y velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.ax" valueReference="53" description="Housing X acceleration from eq. (16) at the communication point (what an accelerometer on the housing reads)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2" />
+    </ScalarVariable>
+    <ScalarVariable name="housing.ay" valueReference="54" description="Housing Y acceleration from eq. (17) at the communication point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.Fx" valueReference="55" description="X force of the balls on the housing, sum Q_i cos phi_i (minus this acts on the shaft)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.Fy" valueReference="56" description="Y force of the balls on the housing, sum Q_i sin phi_i (minus this acts on the shaft)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.Q_max" valueReference="57" description="Largest ball load" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="bearing.n_loaded" valueReference="58" description="Number of balls in contact (delta_i &gt; 0)" causality="output" variability="discrete" initial="calculated">
+      <Integer />
+    </ScalarVariable>
+    <ScalarVariable name="ball[1].Q" valueReference="59" description="Load Q_1 of ball 1 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[2].Q" valueReference="60" description="Load Q_2 of ball 2 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[3].Q" valueReference="61" description="Load Q_3 of ball 3 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[4].Q" valueReference="62" description="Load Q_4 of ball 4 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[5].Q" valueReference="63" description="Load Q_5 of ball 5 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[6].Q" valueReference="64" description="Load Q_6 of ball 6 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[7].Q" valueReference="65" description="Load Q_7 of ball 7 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[8].Q" valueReference="66" description="Load Q_8 of ball 8 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="ball[9].Q" valueReference="67" description="Load Q_9 of ball 9 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="shaft.angle" valueReference="68" description="Shaft angle theta_s (integral of shaft.speed), not wrapped" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" />
+    </ScalarVariable>
+    <ScalarVariable name="cage.angle" valueReference="69" description="Cage angle theta_c (integral of the cage speed, eq. 6), not wrapped" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" />
+    </ScalarVariable>
+    <ScalarVariable name="defect.engaged" valueReference="70" description="True while a ball is inside the defect zone (eqs. 20-21)" causality="output" variability="discrete" initial="calculated">
+      <Boolean />
+    </ScalarVariable>
+    <ScalarVariable name="freq.FTF" valueReference="71" description="Fundamental train (cage) frequency at the current speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="freq.BPFO" valueReference="72" description="Ball pass frequency, outer race, at the current speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="freq.BPFI" valueReference="73" description="Ball pass frequency, inner race, at the current speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="freq.BSF" valueReference="74" description="Ball spin frequency at the current speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="43" dependencies="35 37" />
+      <Unknown index="44" dependencies="36 38" />
+      <Unknown index="45" dependencies="37" />
+      <Unknown index="46" dependencies="38" />
+      <Unknown index="47" dependencies="31 35 37" />
+      <Unknown index="48" dependencies="32 36 38" />
+      <Unknown index="49" dependencies="39 41" />
+      <Unknown index="50" dependencies="40 42" />
+      <Unknown index="51" dependencies="41" />
+      <Unknown index="52" dependencies="42" />
+      <Unknown index="53" dependencies="33 39 41" />
+      <Unknown index="54" dependencies="34 40 42" />
+      <Unknown index="55" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="56" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="57" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="58" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="59" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="60" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="61" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="62" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="63" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="64" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="65" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="66" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="67" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="68" dependencies="" />
+      <Unknown index="69" dependencies="" />
+      <Unknown index="70" dependencies="" />
+      <Unknown index="71" dependencies="30" />
+      <Unknown index="72" dependencies="30" />
+      <Unknown index="73" dependencies="30" />
+      <Unknown index="74" dependencies="30" />
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="28" />
+      <Unknown index="29" />
+      <Unknown index="43" />
+      <Unknown index="44" />
+      <Unknown index="45" />
+      <Unknown index="46" />
+      <Unknown index="47" />
+      <Unknown index="48" />
+      <Unknown index="49" />
+      <Unknown index="50" />
+      <Unknown index="51" />
+      <Unknown index="52" />
+      <Unknown index="53" />
+      <Unknown index="54" />
+      <Unknown index="55" />
+      <Unknown index="56" />
+      <Unknown index="57" />
+      <Unknown index="58" />
+      <Unknown index="59" />
+      <Unknown index="60" />
+      <Unknown index="61" />
+      <Unknown index="62" />
+      <Unknown index="63" />
+      <Unknown index="64" />
+      <Unknown index="65" />
+      <Unknown index="66" />
+      <Unknown index="67" />
+      <Unknown index="68" />
+      <Unknown index="69" />
+      <Unknown index="70" />
+      <Unknown index="71" />
+      <Unknown index="72" />
+      <Unknown index="73" />
+      <Unknown index="74" />
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
