@@ -19,6 +19,7 @@ use bearing_fmu::fmi::model_description::{
     self as md, Causality, FmiModelDescription, Initial, Variability,
 };
 use bearing_fmu::fmi::package::{find_cdylib, package_fmu};
+use bearing_fmu::fmi::variables::N_MAX;
 
 const REGENERATE: &str = "BLESS=1 cargo test --test model_description_is_current";
 
@@ -53,8 +54,27 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// The ball count the committed file is generated for (the packaged default, the 6206's 9 balls).
+const COMMITTED_N_MAX: usize = 9;
+
+/// The committed file describes the default build; a build with another `BEARING_N_MAX` has other
+/// `ball[k].Q` outputs (and GUID), so only the default build is compared with it.
+fn is_default_build() -> bool {
+    if N_MAX == COMMITTED_N_MAX {
+        return true;
+    }
+    eprintln!(
+        "BEARING_N_MAX = {N_MAX}: the committed modelDescription.xml is for N_MAX = \
+         {COMMITTED_N_MAX}; not compared"
+    );
+    false
+}
+
 #[test]
 fn committed_file_is_the_generator_output() {
+    if !is_default_build() {
+        return;
+    }
     let generated = md::model_description_xml();
     let path = committed_path();
     if std::env::var_os("BLESS").is_some_and(|v| v == "1") {
@@ -94,6 +114,9 @@ fn committed_file_is_the_generator_output() {
 
 #[test]
 fn committed_file_round_trips() {
+    if !is_default_build() {
+        return;
+    }
     let parsed = parsed_committed();
     assert_eq!(parsed, md::model_description());
     assert_eq!(parsed.guid, md::guid());
