@@ -2,6 +2,7 @@
 
 pub mod bindings;
 pub mod documentation;
+pub mod importer;
 pub mod log_categories;
 pub mod model_description;
 pub mod package;

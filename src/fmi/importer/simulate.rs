@@ -1,0 +1,348 @@
+//! The classic Co-Simulation loop and its result table.
+
+use std::io::Write;
+use std::path::Path;
+
+use super::error::{ImporterError, Result};
+use super::instance::{Fmu, Instance, InstanceOptions};
+use super::logger::LogRecord;
+use super::model_description::{ModelDescription, ScalarVariable, Value, VariableType};
+
+/// What to run; `None`/empty fields default to the FMU's `DefaultExperiment` and outputs.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Values set by name after `fmi2SetupExperiment`, before initialization.
+    pub start_values: Vec<(String, Value)>,
+    /// Default: `DefaultExperiment/@startTime`, else 0.
+    pub start_time: Option<f64>,
+    /// Default: `DefaultExperiment/@stopTime`, else start + 1.
+    pub stop_time: Option<f64>,
+    /// The communication step. Default: `DefaultExperiment/@stepSize`, else (stop - start)/500.
+    pub output_interval: Option<f64>,
+    /// The variables recorded at every communication point, by name. Empty: every output.
+    pub outputs: Vec<String>,
+    /// `loggingOn` of the instance.
+    pub logging_on: bool,
+    /// Echo the FMU's messages to stderr.
+    pub echo_log: bool,
+}
+
+/// A simulation result: one row per communication point, `rows[i][0]` the time and
+/// `rows[i][1 + j]` the value of `names[j]` (Integer, Enumeration and Boolean as numbers).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimResult {
+    /// The recorded variables (without `time`).
+    pub names: Vec<String>,
+    /// `[time, values...]` per communication point, from start to stop.
+    pub rows: Vec<Vec<f64>>,
+    /// What the FMU logged during the run.
+    pub log: Vec<LogRecord>,
+}
+
+impl SimResult {
+    /// The times of the rows.
+    pub fn times(&self) -> Vec<f64> {
+        self.rows.iter().map(|r| r[0]).collect()
+    }
+
+    /// The values of one recorded variable over time.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.names.iter().position(|n| n == name)?;
+        Some(self.rows.iter().map(|r| r[j + 1]).collect())
+    }
+
+    /// Writes CSV: a header `time,<names>` and one line per row, numbers formatted with Rust's
+    /// `{}` (the shortest text that reads back to the same `f64`).
+    pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = path.as_ref();
+        let io = |source| ImporterError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let file = std::fs::File::create(path).map_err(io)?;
+        let mut out = std::io::BufWriter::new(file);
+        self.write_csv_to(&mut out).map_err(io)?;
+        out.flush().map_err(io)
+    }
+
+    /// The CSV text of [`SimResult::write_csv`] into any writer.
+    pub fn write_csv_to(&self, out: &mut impl Write) -> std::io::Result<()> {
+        write!(out, "time")?;
+        for name in &self.names {
+            write!(out, ",{}", csv_field(name))?;
+        }
+        writeln!(out)?;
+        for row in &self.rows {
+            let mut first = true;
+            for v in row {
+                if !first {
+                    write!(out, ",")?;
+                }
+                first = false;
+                write!(out, "{v}")?;
+            }
+            writeln!(out)?;
+        }
+        Ok(())
+    }
+}
+
+/// Quotes a CSV field when it contains a comma, a quote or a line break.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_owned()
+    }
+}
+
+/// Opens the FMU at `fmu_path` (a `.fmu`) and runs [`simulate_fmu`].
+pub fn simulate(fmu_path: impl AsRef<Path>, options: &RunOptions) -> Result<SimResult> {
+    let fmu = Fmu::open(fmu_path)?;
+    simulate_fmu(&fmu, options)
+}
+
+/// The number of communication steps from `start` to `stop` with step `h`: `(stop - start)/h`
+/// rounded when it is an integer up to rounding error, else rounded up (the last step shorter).
+fn step_count(start: f64, stop: f64, h: f64) -> usize {
+    let ratio = (stop - start) / h;
+    let nearest = ratio.round();
+    let n = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+        nearest
+    } else {
+        ratio.ceil()
+    };
+    // A count beyond usize is impossible to run anyway; the cast saturates.
+    n as usize
+}
+
+/// The value references of the recorded variables, grouped by how they are read.
+struct Recorder<'a> {
+    vars: Vec<&'a ScalarVariable>,
+    real: Vec<(usize, u32)>,
+    integer: Vec<(usize, u32)>,
+    boolean: Vec<(usize, u32)>,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(md: &'a ModelDescription, names: &[String]) -> Result<Recorder<'a>> {
+        let vars: Vec<&ScalarVariable> = if names.is_empty() {
+            md.outputs().collect()
+        } else {
+            names
+                .iter()
+                .map(|n| {
+                    md.variable_by_name(n)
+                        .ok_or_else(|| ImporterError::UnknownVariable(n.clone()))
+                })
+                .collect::<Result<_>>()?
+        };
+        let mut rec = Recorder {
+            vars,
+            real: Vec::new(),
+            integer: Vec::new(),
+            boolean: Vec::new(),
+        };
+        for (j, v) in rec.vars.iter().enumerate() {
+            let slot = (j, v.value_reference);
+            match v.kind {
+                VariableType::Real => rec.real.push(slot),
+                VariableType::Integer | VariableType::Enumeration => rec.integer.push(slot),
+                VariableType::Boolean => rec.boolean.push(slot),
+                VariableType::String => {
+                    return Err(ImporterError::TypeMismatch {
+                        name: v.name.clone(),
+                        expected: "String",
+                        value: "a number for the result table".into(),
+                    })
+                }
+            }
+        }
+        Ok(rec)
+    }
+
+    fn names(&self) -> Vec<String> {
+        self.vars.iter().map(|v| v.name.clone()).collect()
+    }
+
+    fn row(&self, instance: &mut Instance, time: f64) -> Result<Vec<f64>> {
+        let mut row = vec![0.0; self.vars.len() + 1];
+        row[0] = time;
+        if !self.real.is_empty() {
+            let refs: Vec<u32> = self.real.iter().map(|s| s.1).collect();
+            let mut values = vec![0.0; refs.len()];
+            let status = instance.get_real(&refs, &mut values)?;
+            instance.check("fmi2GetReal", status)?;
+            for ((j, _), v) in self.real.iter().zip(values) {
+                row[j + 1] = v;
+            }
+        }
+        if !self.integer.is_empty() {
+            let refs: Vec<u32> = self.integer.iter().map(|s| s.1).collect();
+            let mut values = vec![0; refs.len()];
+            let status = instance.get_integer(&refs, &mut values)?;
+            instance.check("fmi2GetInteger", status)?;
+            for ((j, _), v) in self.integer.iter().zip(values) {
+                row[j + 1] = f64::from(v);
+            }
+        }
+        if !self.boolean.is_empty() {
+            let refs: Vec<u32> = self.boolean.iter().map(|s| s.1).collect();
+            let mut values = vec![false; refs.len()];
+            let status = instance.get_boolean(&refs, &mut values)?;
+            instance.check("fmi2GetBoolean", status)?;
+            for ((j, _), v) in self.boolean.iter().zip(values) {
+                row[j + 1] = if v { 1.0 } else { 0.0 };
+            }
+        }
+        Ok(row)
+    }
+}
+
+/// Sets one start value by name, converting an Integer value for a Real variable and 0/1 for a
+/// Boolean.
+fn set_start_value(
+    instance: &mut Instance,
+    md: &ModelDescription,
+    name: &str,
+    value: &Value,
+) -> Result<()> {
+    let var = md
+        .variable_by_name(name)
+        .ok_or_else(|| ImporterError::UnknownVariable(name.to_owned()))?;
+    let vr = [var.value_reference];
+    let mismatch = || ImporterError::TypeMismatch {
+        name: name.to_owned(),
+        expected: var.kind.name(),
+        value: value.to_string(),
+    };
+    let (function, status) = match (var.kind, value) {
+        (VariableType::Real, Value::Real(v)) => ("fmi2SetReal", instance.set_real(&vr, &[*v])?),
+        (VariableType::Real, Value::Integer(v)) => {
+            ("fmi2SetReal", instance.set_real(&vr, &[f64::from(*v)])?)
+        }
+        (VariableType::Integer | VariableType::Enumeration, Value::Integer(v)) => {
+            ("fmi2SetInteger", instance.set_integer(&vr, &[*v])?)
+        }
+        (VariableType::Boolean, Value::Boolean(v)) => {
+            ("fmi2SetBoolean", instance.set_boolean(&vr, &[*v])?)
+        }
+        (VariableType::Boolean, Value::Integer(v @ (0 | 1))) => {
+            ("fmi2SetBoolean", instance.set_boolean(&vr, &[*v == 1])?)
+        }
+        (VariableType::String, Value::String(v)) => {
+            ("fmi2SetString", instance.set_string(&vr, &[v.as_str()])?)
+        }
+        _ => return Err(mismatch()),
+    };
+    instance.check(function, status).map(|_| ())
+}
+
+/// Runs the classic Co-Simulation loop on an opened FMU (which needs a model description):
+/// instantiate, `fmi2SetupExperiment` (tolerance not defined, stop time defined), the start
+/// values, enter/exit initialization, then for n = 0, 1, ...: t = start + n h, record the
+/// outputs, `fmi2DoStep(t, h)`; the outputs at the stop time close the table. Any status worse
+/// than `fmi2Warning` ends the run with [`ImporterError::Call`].
+pub fn simulate_fmu(fmu: &Fmu, options: &RunOptions) -> Result<SimResult> {
+    let md = fmu.require_model_description("simulate")?;
+    let de = md.default_experiment.unwrap_or_default();
+    let start = options.start_time.or(de.start_time).unwrap_or(0.0);
+    let stop = options.stop_time.or(de.stop_time).unwrap_or(start + 1.0);
+    let h = options
+        .output_interval
+        .or(de.step_size)
+        .unwrap_or((stop - start) / 500.0);
+    if !(start.is_finite() && stop.is_finite() && stop >= start) {
+        return Err(ImporterError::Experiment(format!(
+            "start {start} and stop {stop}: need finite times with stop >= start"
+        )));
+    }
+    if !(h.is_finite() && h > 0.0) {
+        return Err(ImporterError::Experiment(format!(
+            "output interval {h} must be positive"
+        )));
+    }
+    let recorder = Recorder::new(md, &options.outputs)?;
+    let instance_options = InstanceOptions {
+        logging_on: options.logging_on,
+        echo_log: options.echo_log,
+        visible: false,
+    };
+    let mut instance = fmu.instantiate(&md.model_identifier, &instance_options)?;
+
+    let status = instance.setup_experiment(None, start, Some(stop))?;
+    instance.check("fmi2SetupExperiment", status)?;
+    for (name, value) in &options.start_values {
+        set_start_value(&mut instance, md, name, value)?;
+    }
+    let status = instance.enter_initialization_mode()?;
+    instance.check("fmi2EnterInitializationMode", status)?;
+    let status = instance.exit_initialization_mode()?;
+    instance.check("fmi2ExitInitializationMode", status)?;
+
+    let steps = step_count(start, stop, h);
+    let mut rows = Vec::with_capacity(steps.saturating_add(1).min(1 << 20));
+    for n in 0..steps {
+        let t = start + n as f64 * h;
+        rows.push(recorder.row(&mut instance, t)?);
+        // The last step ends exactly at stop when the interval does not divide the run.
+        let step = if n + 1 == steps { (stop - t).min(h) } else { h };
+        let step = if step > 0.0 { step } else { h };
+        let status = instance.do_step(t, step)?;
+        instance.check("fmi2DoStep", status)?;
+    }
+    let t_end = if steps == 0 {
+        start
+    } else {
+        let last = start + (steps - 1) as f64 * h;
+        last + if (stop - last) < h { stop - last } else { h }
+    };
+    rows.push(recorder.row(&mut instance, t_end)?);
+    let status = instance.terminate()?;
+    instance.check("fmi2Terminate", status)?;
+    Ok(SimResult {
+        names: recorder.names(),
+        rows,
+        log: instance.take_log(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_counts_tolerate_rounding_and_round_up_otherwise() {
+        assert_eq!(step_count(0.0, 0.36, 1e-4), 3600);
+        assert_eq!(step_count(0.0, 1.0, 0.1), 10);
+        assert_eq!(step_count(0.0, 1.0, 0.3), 4);
+        assert_eq!(step_count(0.0, 0.0, 0.1), 0);
+        assert_eq!(step_count(2.0, 3.0, 0.25), 4);
+    }
+
+    #[test]
+    fn csv_has_a_header_and_round_trip_numbers() {
+        let result = SimResult {
+            names: vec!["a.x".into(), "n,odd".into()],
+            rows: vec![vec![0.0, 0.1, 3.0], vec![1e-4, -2.5e-7, 1.0 / 3.0]],
+            log: Vec::new(),
+        };
+        let mut text = Vec::new();
+        result.write_csv_to(&mut text).unwrap();
+        let text = String::from_utf8(text).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "time,a.x,\"n,odd\"");
+        assert_eq!(lines[1], "0,0.1,3");
+        let back: Vec<f64> = lines[2].split(',').map(|f| f.parse().unwrap()).collect();
+        assert_eq!(back, result.rows[1]);
+        assert_eq!(lines.len(), 3);
+        assert_eq!(result.column("a.x"), Some(vec![0.1, -2.5e-7]));
+        assert_eq!(result.times(), vec![0.0, 1e-4]);
+        assert_eq!(result.column("missing"), None);
+
+        let dir = super::super::TempDir::new("bearing-fmu-test").unwrap();
+        let path = dir.path().join("out.csv");
+        result.write_csv(&path).unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+    }
+}
