@@ -624,4 +624,40 @@ mod tests {
             Err(ImporterError::Xml { .. })
         ));
     }
+
+    #[test]
+    fn reads_the_committed_model_description_of_this_fmu() {
+        // The generated file in the repository, read by this independent reader.
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/modelDescription.xml");
+        let md = ModelDescription::from_file(&path).expect("the committed file parses");
+        assert_eq!(md.model_identifier, "DeepGrooveBallBearing");
+        assert!(
+            md.guid.starts_with('{') && md.guid.ends_with('}'),
+            "{}",
+            md.guid
+        );
+        let de = md.default_experiment.expect("a DefaultExperiment");
+        assert_eq!((de.start_time, de.stop_time), (Some(0.0), Some(0.36)));
+        let shaft_x = md.variable_by_name("shaft.x").expect("shaft.x");
+        assert_eq!(
+            (shaft_x.causality, shaft_x.kind),
+            (Causality::Output, VariableType::Real)
+        );
+        let kind = md.variable_by_name("defect.kind").expect("defect.kind");
+        assert_eq!(kind.kind, VariableType::Enumeration);
+        assert_eq!(
+            md.parse_value("defect.kind", "inner").unwrap(),
+            Value::Integer(3)
+        );
+        let mut refs: Vec<u32> = md.variables.iter().map(|v| v.value_reference).collect();
+        refs.sort_unstable();
+        refs.dedup();
+        assert_eq!(
+            refs.len(),
+            md.variables.len(),
+            "value references are unique"
+        );
+        assert!(md.outputs().count() >= 20);
+    }
 }
