@@ -1,5 +1,7 @@
 //! Static equilibrium against the figures of physics.md (k_s = 0, a ball at phi = 0, F = 1000 N
 //! along +X), and the Stribeck check.
+// Tests set fields one by one on a default: clearer than struct-update syntax here.
+#![allow(clippy::field_reassign_with_default)]
 
 use bearing_fmu::model::{BearingModel, BearingParams, Coupling, EquilibriumError, Inputs};
 
@@ -66,7 +68,7 @@ fn sixty_micron_clearance() {
 #[test]
 fn load_in_any_direction_and_with_shaft_support() {
     let mut params = BearingParams::default();
-    params.shaft.stiffness = 7.42e7;
+    params.shaft.stiffness = 7.42e7; // Sawalhi & Randall's shaft support
     let model = BearingModel::new(params).unwrap();
     let mut u = Inputs::default();
     u.shaft_load = [300.0, -800.0];

@@ -53,7 +53,7 @@ pub fn advance<const N: usize, S: OdeSystem<N>, I: Integrator<N>>(
     if !(h_max.is_finite() && h_max > 0.0) {
         return Err(SolverError::InvalidStep { h: h_max });
     }
-    if !(t_end >= *t) {
+    if t_end.is_nan() || t_end < *t {
         return Err(SolverError::Backwards {
             from: *t,
             to: t_end,
