@@ -1,5 +1,6 @@
 //! The FMI 2.0 Co-Simulation boundary. Everything `unsafe` in the crate lives below here.
 
+pub mod access;
 pub mod bindings;
 pub mod documentation;
 pub mod importer;

@@ -1,0 +1,501 @@
+//! Reading and writing variables through the table: the `fmi2Get*`/`fmi2Set*` dispatch, the
+//! native CLI's `--set` and the FMU-state serializer all go through here.
+//!
+//! Set-time checks are those a value fails on its own (not finite, outside the table's range, an
+//! impossible value for that field). Checks that relate several fields (d_o - d_i = 2 D, ...) run
+//! when the model is built at `fmi2ExitInitializationMode`, because a host sets a group of
+//! parameters one at a time and may pass through inconsistent combinations on the way.
+
+use super::variables::{Quantity, VarType, Variable, N_MAX};
+use crate::model::error::ModelError;
+use crate::model::{BearingModel, Coupling, DefectKind};
+use crate::sim::{Outputs, Scenario, Simulator};
+use thiserror::Error;
+
+/// A value of one of the FMI base types this FMU uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum AccessError {
+    #[error("unknown value reference {0}")]
+    UnknownReference(u32),
+    #[error("unknown variable name \"{0}\"")]
+    UnknownName(String),
+    #[error("{name} (value reference {vr}) is of type {actual}, not {requested}")]
+    WrongType {
+        name: String,
+        vr: u32,
+        actual: &'static str,
+        requested: &'static str,
+    },
+    #[error("{name} is a {causality} and cannot be set")]
+    NotSettable {
+        name: String,
+        causality: &'static str,
+    },
+    #[error("{name} is a fixed parameter: it cannot be set after initialization")]
+    FixedAfterInit { name: String },
+    #[error("{name} = {value} is not a finite number")]
+    NotFinite { name: String, value: f64 },
+    #[error("{name} = {value} is out of range [{min}, {max}]")]
+    OutOfRange {
+        name: String,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
+    #[error("{name} = {value} is larger than N_MAX = {max}, the largest ball count this FMU was packaged for; package another with BEARING_N_MAX={value} (README, \"Packaging\")")]
+    TooManyBalls {
+        name: String,
+        value: i32,
+        max: usize,
+    },
+    #[error("{name} = {value} is not an item of {enumeration} (1..={items})")]
+    NotAnItem {
+        name: String,
+        value: i32,
+        enumeration: &'static str,
+        items: usize,
+    },
+    #[error("{name}: {source}")]
+    Invalid { name: String, source: ModelError },
+    #[error("{name}: cannot parse \"{text}\" as {expected}")]
+    Parse {
+        name: String,
+        text: String,
+        expected: &'static str,
+    },
+}
+
+/// The type name of a row, as FMI spells it.
+pub fn type_name(ty: VarType) -> &'static str {
+    match ty {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+        VarType::Enumeration(_) => "Enumeration",
+    }
+}
+
+/// Generates the accessors of the Real parameters and inputs: one list of (quantity, field path).
+macro_rules! real_fields {
+    ($($q:ident => [$($path:tt)+])*) => {
+        fn real_field(s: &Scenario, q: Quantity) -> Option<f64> {
+            match q {
+                $(Quantity::$q => Some(s.$($path)+),)*
+                _ => None,
+            }
+        }
+        fn real_field_mut(s: &mut Scenario, q: Quantity) -> Option<&mut f64> {
+            match q {
+                $(Quantity::$q => Some(&mut s.$($path)+),)*
+                _ => None,
+            }
+        }
+    };
+}
+
+real_fields! {
+    BallDiameter => [params.geometry.ball_diameter]
+    PitchDiameter => [params.geometry.pitch_diameter]
+    InnerRaceDiameter => [params.geometry.inner_diameter]
+    OuterRaceDiameter => [params.geometry.outer_diameter]
+    InnerConformity => [params.geometry.inner_conformity]
+    OuterConformity => [params.geometry.outer_conformity]
+    Clearance => [params.geometry.clearance]
+    YoungsModulus => [params.material.youngs_modulus]
+    PoissonRatio => [params.material.poisson_ratio]
+    LoadExponent => [params.exponent]
+    HertzConstant => [params.hertz_constant]
+    ShaftMass => [params.shaft.mass]
+    ShaftStiffness => [params.shaft.stiffness]
+    ShaftDamping => [params.shaft.damping]
+    HousingMass => [params.housing.mass]
+    HousingStiffness => [params.housing.stiffness]
+    HousingDamping => [params.housing.damping]
+    DefectWidth => [params.defect.width]
+    DefectAngle => [params.defect.angle]
+    DefectDepth => [params.defect.depth]
+    CagePhase => [params.cage_phase]
+    SolverStep => [settings.step]
+    ShaftSpeed => [inputs.speed]
+    ShaftXIn => [inputs.shaft_motion.x]
+    ShaftYIn => [inputs.shaft_motion.y]
+    ShaftVxIn => [inputs.shaft_motion.vx]
+    ShaftVyIn => [inputs.shaft_motion.vy]
+    HousingXIn => [inputs.housing_motion.x]
+    HousingYIn => [inputs.housing_motion.y]
+    HousingVxIn => [inputs.housing_motion.vx]
+    HousingVyIn => [inputs.housing_motion.vy]
+    ShaftLoadX => [inputs.shaft_load[0]]
+    ShaftLoadY => [inputs.shaft_load[1]]
+    HousingLoadX => [inputs.housing_load[0]]
+    HousingLoadY => [inputs.housing_load[1]]
+}
+
+fn defect_kind_value(k: DefectKind) -> i32 {
+    match k {
+        DefectKind::None => 1,
+        DefectKind::Outer => 2,
+        DefectKind::Inner => 3,
+    }
+}
+
+fn coupling_value(c: Coupling) -> i32 {
+    match c {
+        Coupling::Integrated => 1,
+        Coupling::Prescribed => 2,
+    }
+}
+
+/// The value of a parameter or input (a settable row) in a scenario.
+pub fn read_settable(s: &Scenario, v: &Variable) -> Option<Value> {
+    let q = v.quantity;
+    if let Some(x) = real_field(s, q) {
+        return Some(Value::Real(x));
+    }
+    Some(match q {
+        Quantity::BallCount => Value::Integer(s.params.geometry.n_balls as i32),
+        Quantity::DefectKind => Value::Integer(defect_kind_value(s.params.defect.kind)),
+        Quantity::ShaftCoupling => Value::Integer(coupling_value(s.params.shaft_coupling)),
+        Quantity::HousingCoupling => Value::Integer(coupling_value(s.params.housing_coupling)),
+        Quantity::InitEquilibrium => Value::Boolean(s.settings.init_equilibrium),
+        _ => return None,
+    })
+}
+
+/// What the outputs and calculated parameters are read from at one instant.
+pub struct OutputView {
+    pub outputs: Outputs,
+    pub ball_loads: [f64; N_MAX],
+    pub k_used: f64,
+    pub depth_used: f64,
+}
+
+impl OutputView {
+    pub fn of(sim: &Simulator) -> Self {
+        let mut ball_loads = [0.0; N_MAX];
+        sim.ball_loads(&mut ball_loads);
+        Self {
+            outputs: sim.outputs(),
+            ball_loads,
+            k_used: sim.model().k,
+            depth_used: sim.model().defect.depth,
+        }
+    }
+}
+
+/// The value of an output or calculated parameter.
+pub fn read_computed(view: &OutputView, q: Quantity) -> Option<Value> {
+    let o = &view.outputs;
+    let r = Value::Real;
+    Some(match q {
+        Quantity::HertzConstantUsed => r(view.k_used),
+        Quantity::DefectDepthUsed => r(view.depth_used),
+        Quantity::ShaftX => r(o.shaft.x),
+        Quantity::ShaftY => r(o.shaft.y),
+        Quantity::ShaftVx => r(o.shaft.vx),
+        Quantity::ShaftVy => r(o.shaft.vy),
+        Quantity::ShaftAx => r(o.shaft.ax),
+        Quantity::ShaftAy => r(o.shaft.ay),
+        Quantity::HousingX => r(o.housing.x),
+        Quantity::HousingY => r(o.housing.y),
+        Quantity::HousingVx => r(o.housing.vx),
+        Quantity::HousingVy => r(o.housing.vy),
+        Quantity::HousingAx => r(o.housing.ax),
+        Quantity::HousingAy => r(o.housing.ay),
+        Quantity::BearingFx => r(o.bearing_force[0]),
+        Quantity::BearingFy => r(o.bearing_force[1]),
+        Quantity::QMax => r(o.q_max),
+        Quantity::LoadedBalls => Value::Integer(o.n_loaded as i32),
+        Quantity::BallLoad(k) => r(view.ball_loads.get(k).copied().unwrap_or(0.0)),
+        Quantity::ShaftAngle => r(o.shaft_angle),
+        Quantity::CageAngle => r(o.cage_angle),
+        Quantity::DefectEngaged => Value::Boolean(o.defect_engaged),
+        Quantity::FreqFtf => r(o.frequencies.ftf),
+        Quantity::FreqBpfo => r(o.frequencies.bpfo),
+        Quantity::FreqBpfi => r(o.frequencies.bpfi),
+        Quantity::FreqBsf => r(o.frequencies.bsf),
+        _ => return None,
+    })
+}
+
+/// Writes one settable variable into the scenario after the checks it can fail on its own. On
+/// error the scenario is unchanged.
+pub fn write(s: &mut Scenario, v: &Variable, value: Value) -> Result<(), AccessError> {
+    if !v.is_settable() {
+        return Err(AccessError::NotSettable {
+            name: v.name.to_string(),
+            causality: "calculated parameter or output",
+        });
+    }
+    let mut next = *s;
+    match (v.ty, value) {
+        (VarType::Real, Value::Real(x)) => {
+            check_real(v, x)?;
+            let field = real_field_mut(&mut next, v.quantity);
+            *field.unwrap_or_else(|| {
+                unreachable!("every settable Real row has a field: {}", v.name)
+            }) = x;
+            reject_own_errors(v, &next)?;
+        }
+        (VarType::Integer, Value::Integer(n)) if v.quantity == Quantity::BallCount => {
+            if n > N_MAX as i32 {
+                return Err(AccessError::TooManyBalls {
+                    name: v.name.to_string(),
+                    value: n,
+                    max: N_MAX,
+                });
+            }
+            check_integer(v, n)?;
+            next.params.geometry.n_balls = n as usize;
+            reject_own_errors(v, &next)?;
+        }
+        (VarType::Enumeration(e), Value::Integer(n)) => {
+            if e.item(n).is_none() {
+                return Err(AccessError::NotAnItem {
+                    name: v.name.to_string(),
+                    value: n,
+                    enumeration: e.name,
+                    items: e.items.len(),
+                });
+            }
+            match v.quantity {
+                Quantity::DefectKind => {
+                    next.params.defect.kind =
+                        [DefectKind::None, DefectKind::Outer, DefectKind::Inner][n as usize - 1]
+                }
+                Quantity::ShaftCoupling => {
+                    next.params.shaft_coupling =
+                        [Coupling::Integrated, Coupling::Prescribed][n as usize - 1]
+                }
+                Quantity::HousingCoupling => {
+                    next.params.housing_coupling =
+                        [Coupling::Integrated, Coupling::Prescribed][n as usize - 1]
+                }
+                _ => unreachable!("enumeration row without field: {}", v.name),
+            }
+        }
+        (VarType::Boolean, Value::Boolean(b)) if v.quantity == Quantity::InitEquilibrium => {
+            next.settings.init_equilibrium = b
+        }
+        (ty, value) => {
+            return Err(AccessError::WrongType {
+                name: v.name.to_string(),
+                vr: v.value_reference,
+                actual: type_name(ty),
+                requested: match value {
+                    Value::Real(_) => "Real",
+                    Value::Integer(_) => "Integer",
+                    Value::Boolean(_) => "Boolean",
+                },
+            })
+        }
+    }
+    *s = next;
+    Ok(())
+}
+
+fn check_real(v: &Variable, x: f64) -> Result<(), AccessError> {
+    if !x.is_finite() {
+        return Err(AccessError::NotFinite {
+            name: v.name.to_string(),
+            value: x,
+        });
+    }
+    let (min, max) = (
+        v.min.unwrap_or(f64::NEG_INFINITY),
+        v.max.unwrap_or(f64::INFINITY),
+    );
+    if x < min || x > max {
+        return Err(AccessError::OutOfRange {
+            name: v.name.to_string(),
+            value: x,
+            min,
+            max,
+        });
+    }
+    Ok(())
+}
+
+fn check_integer(v: &Variable, n: i32) -> Result<(), AccessError> {
+    let x = f64::from(n);
+    let (min, max) = (
+        v.min.unwrap_or(f64::NEG_INFINITY),
+        v.max.unwrap_or(f64::INFINITY),
+    );
+    if x < min || x > max {
+        return Err(AccessError::OutOfRange {
+            name: v.name.to_string(),
+            value: x,
+            min,
+            max,
+        });
+    }
+    Ok(())
+}
+
+/// Builds the model with the new value and rejects it if the model objects to this very field
+/// for a reason of its own (a mass of 0, a width wider than the ball); objections that involve
+/// other fields wait for initialization.
+fn reject_own_errors(v: &Variable, next: &Scenario) -> Result<(), AccessError> {
+    if v.causality != super::variables::Causality::Parameter {
+        return Ok(());
+    }
+    match BearingModel::new(next.params) {
+        Err(e @ (ModelError::NotFinite { field, .. } | ModelError::OutOfRange { field, .. }))
+            if field == v.name =>
+        {
+            Err(AccessError::Invalid {
+                name: v.name.to_string(),
+                source: e,
+            })
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Parses a value given as text (CLI, TOML) for a row: numbers, `true`/`false`, enumeration
+/// item names or numbers.
+pub fn parse_value(v: &Variable, text: &str) -> Result<Value, AccessError> {
+    let t = text.trim();
+    let err = |expected| AccessError::Parse {
+        name: v.name.to_string(),
+        text: text.to_string(),
+        expected,
+    };
+    match v.ty {
+        VarType::Real => t
+            .parse::<f64>()
+            .map(Value::Real)
+            .map_err(|_| err("a number")),
+        VarType::Integer => t
+            .parse::<i32>()
+            .map(Value::Integer)
+            .map_err(|_| err("a whole number")),
+        VarType::Boolean => match t {
+            "true" | "1" => Ok(Value::Boolean(true)),
+            "false" | "0" => Ok(Value::Boolean(false)),
+            _ => Err(err("true or false")),
+        },
+        VarType::Enumeration(e) => e
+            .value(t)
+            .or_else(|| t.parse::<i32>().ok())
+            .map(Value::Integer)
+            .ok_or_else(|| err("an item name or number")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::variables::{by_name, variables, Causality, Start};
+    use super::*;
+
+    #[test]
+    fn every_settable_row_reads_its_start_value_from_the_default_scenario() {
+        let s = Scenario::default();
+        for v in variables().iter().filter(|v| v.is_settable()) {
+            let got = read_settable(&s, v).unwrap_or_else(|| panic!("{} unreadable", v.name));
+            let start = v.start.unwrap_or_else(|| panic!("{} has no start", v.name));
+            let same = match (got, start) {
+                (Value::Real(a), Start::Real(b)) => a == b,
+                (Value::Integer(a), Start::Integer(b)) => a == b,
+                (Value::Boolean(a), Start::Boolean(b)) => a == b,
+                _ => false,
+            };
+            assert!(
+                same,
+                "{}: model default {got:?} vs table start {start:?}",
+                v.name
+            );
+        }
+    }
+
+    #[test]
+    fn every_computed_row_is_readable() {
+        let sim = Simulator::new(&Scenario::default(), 0.0).unwrap();
+        let view = OutputView::of(&sim);
+        for v in variables().iter().filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        }) {
+            assert!(read_computed(&view, v.quantity).is_some(), "{}", v.name);
+        }
+    }
+
+    #[test]
+    fn every_settable_row_writes_and_reads_back() {
+        for v in variables().iter().filter(|v| v.is_settable()) {
+            let mut s = Scenario::default();
+            let value = match v.ty {
+                VarType::Real => Value::Real(
+                    v.max
+                        .map(|m| 0.5 * (m + v.min.unwrap_or(0.0)))
+                        .unwrap_or(1.0),
+                ),
+                VarType::Integer => Value::Integer(2),
+                VarType::Enumeration(_) => Value::Integer(2),
+                VarType::Boolean => Value::Boolean(true),
+            };
+            write(&mut s, v, value).unwrap_or_else(|e| panic!("{}: {e}", v.name));
+            assert_eq!(read_settable(&s, v), Some(value), "{}", v.name);
+        }
+    }
+
+    #[test]
+    fn bad_values_are_rejected_and_leave_the_scenario_unchanged() {
+        let cases: &[(&str, Value)] = &[
+            ("bearing.D", Value::Real(f64::NAN)),
+            ("bearing.D", Value::Real(0.0)),
+            ("bearing.Pd", Value::Real(-60e-6)),
+            ("shaft.m", Value::Real(-1.0)),
+            ("shaft.speed", Value::Real(f64::INFINITY)),
+            ("bearing.Nb", Value::Integer(0)),
+            ("bearing.Nb", Value::Integer(N_MAX as i32 + 1)),
+            ("defect.kind", Value::Integer(4)),
+            ("defect.kind", Value::Integer(0)),
+            ("defect.width", Value::Real(20e-3)),
+            ("bearing.D", Value::Integer(3)),
+            ("bearing.K_used", Value::Real(1.0)),
+            ("shaft.x", Value::Real(1.0)),
+        ];
+        for (name, value) in cases {
+            let v = by_name(name).unwrap();
+            let mut s = Scenario::default();
+            let err = write(&mut s, v, *value).expect_err(name);
+            assert!(err.to_string().contains(name), "{err}");
+            assert_eq!(s, Scenario::default(), "{name} changed the scenario");
+        }
+        let err = write(
+            &mut Scenario::default(),
+            by_name("bearing.Nb").unwrap(),
+            Value::Integer(12),
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("BEARING_N_MAX"), "{err}");
+    }
+
+    #[test]
+    fn parse_accepts_item_names() {
+        assert_eq!(
+            parse_value(by_name("defect.kind").unwrap(), "outer"),
+            Ok(Value::Integer(2))
+        );
+        assert_eq!(
+            parse_value(by_name("defect.kind").unwrap(), "3"),
+            Ok(Value::Integer(3))
+        );
+        assert_eq!(
+            parse_value(by_name("init.equilibrium").unwrap(), "true"),
+            Ok(Value::Boolean(true))
+        );
+        assert!(parse_value(by_name("bearing.D").unwrap(), "abc").is_err());
+    }
+}
