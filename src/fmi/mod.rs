@@ -3,10 +3,16 @@
 pub mod access;
 pub mod bindings;
 pub mod documentation;
+pub mod fmu_state;
+pub mod functions;
+pub mod instance;
 pub mod importer;
 pub mod log_categories;
+pub mod logging;
 pub mod model_description;
 pub mod package;
+pub mod state_machine;
+pub mod trampoline;
 pub mod variables;
 
 /// The FMU's `modelIdentifier`: the name of the `.fmu`, of the shared library inside it and the

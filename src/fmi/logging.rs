@@ -1,0 +1,104 @@
+//! Messages to the host's logger. The logger is C-variadic (a printf-style format): every message
+//! is formatted here and passed as `"%s"` plus the text, so a `%` in an instance name or a value
+//! can never be read as a format directive by the host.
+
+use super::bindings::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use super::log_categories::{
+    category_index, LOG_CALLS, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_ERROR, LOG_STATUS_WARNING,
+};
+use std::ffi::CString;
+
+/// The host's logger and which categories it asked for.
+#[derive(Debug)]
+pub struct HostLogger {
+    logger: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    logging_on: bool,
+    enabled: Vec<bool>,
+}
+
+impl HostLogger {
+    pub fn new(
+        logger: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Self {
+            logger,
+            environment,
+            instance_name,
+            logging_on,
+            enabled: vec![true; LOG_CATEGORIES.len()],
+        }
+    }
+
+    /// `fmi2SetDebugLogging`: no categories = all of them.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        let mut enabled = vec![categories.is_empty(); LOG_CATEGORIES.len()];
+        for c in categories {
+            let i = category_index(c).ok_or_else(|| c.to_string())?;
+            enabled[i] = true;
+        }
+        self.logging_on = on;
+        self.enabled = enabled;
+        Ok(())
+    }
+
+    fn wants(&self, category: &str) -> bool {
+        // Errors are always reported: the host must learn why a call failed.
+        if category == LOG_STATUS_ERROR {
+            return true;
+        }
+        self.logging_on && category_index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// Is `logCalls` on? (Lets callers skip formatting call traces.)
+    pub fn logs_calls(&self) -> bool {
+        self.wants(LOG_CALLS)
+    }
+
+    pub fn error(&self, message: &str) {
+        self.emit(super::bindings::fmi2Error, LOG_STATUS_ERROR, message);
+    }
+
+    pub fn fatal(&self, message: &str) {
+        self.emit(super::bindings::fmi2Fatal, LOG_STATUS_ERROR, message);
+    }
+
+    pub fn warning(&self, message: &str) {
+        self.emit(super::bindings::fmi2Warning, LOG_STATUS_WARNING, message);
+    }
+
+    pub fn event(&self, message: &str) {
+        self.emit(super::bindings::fmi2OK, LOG_EVENTS, message);
+    }
+
+    pub fn call(&self, message: &str) {
+        self.emit(super::bindings::fmi2OK, LOG_CALLS, message);
+    }
+
+    fn emit(&self, status: fmi2Status, category: &'static str, message: &str) {
+        if !self.wants(category) {
+            return;
+        }
+        let Some(logger) = self.logger else { return };
+        let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+        let category = CString::new(category).unwrap_or_default();
+        // SAFETY: `logger` is the host's callback from fmi2Instantiate, which the standard
+        // requires to stay valid for the instance's lifetime; every pointer passed is a valid
+        // NUL-terminated string that outlives the call, and the format "%s" consumes exactly the
+        // one string argument that follows it.
+        unsafe {
+            logger(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+}
