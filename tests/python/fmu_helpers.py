@@ -23,10 +23,10 @@ DEFECT_NONE, DEFECT_OUTER, DEFECT_INNER = 1, 2, 3
 
 RPM = math.pi / 30.0  # rad/s per rpm
 
-# The paper's large defect. Both widths of the paper give an outer-race impulse at BPFO; the 2 mm
-# one (the ball loses contact inside the zone) gives the clearest squared-envelope line, with the
-# fundamental ahead of its harmonics by ~15 % at 600 rpm and ~25 % at 1500 rpm in a prototype of
-# physics.md's equations (0.6 mm: ~4 % at 600 rpm).
+# The paper's large defect. Both widths of the paper give an outer-race impulse train at BPFO; the
+# 2 mm one (the ball loses contact inside the zone) gives the clearer squared-envelope line: its
+# 2nd harmonic is 76 % of the BPFO line at 1500 rpm and 86 % at 600 rpm (native CLI, 1 kHz),
+# where the 0.6 mm defect gives 84 % at 1500 rpm and ~96 % at 600 rpm (prototype).
 OUTER_DEFECT = {"defect.kind": DEFECT_OUTER, "defect.width": 2.0e-3, "defect.angle": 0.0}
 
 # The outer-defect run shared by the spectrum and the native-vs-fmpy tests: 1 s at a 1 ms output

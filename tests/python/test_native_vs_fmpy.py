@@ -11,6 +11,12 @@ demand more than the column's round-off can give. A column that is identically z
 exactly; Integer and Boolean outputs (n_loaded, defect.engaged) must match exactly too (their
 values are small integers, below any non-zero tolerance). The time column must be identical: both
 form t_n = t0 + n*dt.
+
+The step sizes matter as much as the points: fmpy calls fmi2DoStep(t_n, t_{n+1} - t_n), and
+t_{n+1} - t_n differs from dt in the last bits (0.0009999999999999992 for n = 9, dt = 1e-3), so
+t_n + h differs from t_n + dt. A native run that integrates from t_n to t_n + dt parts from the
+FMU at the 1e-18 s level at the first such step, and the contact dynamics amplify that to ~1e-12
+over a second: the native stepping must form h the way the host does.
 """
 
 from __future__ import annotations
@@ -60,6 +66,12 @@ def test_native_cli_matches_fmpy(outer_cli, outer_fmpy, model_description):
                 f"cli {a[i]!r} fmpy {b[i]!r}"
             )
     print(f"{identical} of {total} output values bit-identical")
+    if bad:
+        differs = np.zeros(cli["time"].size, dtype=bool)
+        for name in header[1:]:
+            differs |= cli[name] != fm[name]
+        i = int(np.flatnonzero(differs)[0])
+        bad.append(f"(the first output row that is not bit-identical is t = {fm['time'][i]!r})")
     assert not bad, "\n".join(bad)
     # the run is not trivial: the defect makes the housing ring
     assert np.ptp(fm["housing.ax"]) > 1.0

@@ -14,13 +14,15 @@ What is analysed is the squared-envelope spectrum, i.e. the amplitude spectrum o
 not the spectrum of housing.ax itself. housing.ax is the acceleration at the sampling instant (no
 anti-alias filter can exist in a point-sampled output), and it is dominated by the kHz ringing of
 the housing on the Hertz contacts after each defect impact (ball-housing resonance ~2 kHz and the
-sharp edges of the rectangular defect profile of eq. 21). At 1 kHz (and even at 10 kHz) those fold
-into 20..500 Hz, and in a prototype of physics.md's equations the largest line of the plain
-spectrum was an alias (e.g. 204.7 Hz, 25 Hz at 1 kHz; 146 Hz = 112*BPFO - 10 kHz at 10 kHz), not
-BPFO. The squared envelope is the standard bearing-diagnostic statistic (Randall & Antoni, MSSP
-25, 2011): it follows the energy of the impact train, which repeats exactly at BPFO, and its
-largest line was at BPFO at every sampling rate tried (1, 2, 5, 10 kHz). The plain spectrum's top
-lines are printed for the record.
+sharp edges of the rectangular defect profile of eq. 21). At 1 kHz those fold into 20..500 Hz:
+with this model (native CLI, 1 kHz, 0.2..1 s) the largest line of the plain spectrum is an alias,
+293.75 Hz for the 2 mm defect at 1500 rpm, 25 Hz for it at 600 rpm and for the 0.6 mm one at
+1500 rpm; a prototype of physics.md's equations showed the same at 10 kHz (146 Hz =
+112*BPFO - 10 kHz). The squared envelope is the standard bearing-diagnostic statistic (Randall
+& Antoni, MSSP 25, 2011): it follows the energy of the impact train, which repeats exactly at BPFO, and its
+largest line is at BPFO (at 1, 2, 5 and 10 kHz in the prototype; for both widths here), the
+2nd harmonic next (2 mm: 76 % of it at 1500 rpm, 86 % at 600 rpm). The plain spectrum's top lines
+are printed for the record.
 """
 
 from __future__ import annotations
