@@ -115,12 +115,60 @@ def top_lines(f, a, f_lo, f_hi, k=5):
 
 
 # --------------------------------------------------------------------------------------------
+# comparing two runs column by column (the tolerance is explained in test_native_vs_fmpy.py)
+
+RTOL = 1e-12
+FLOOR = 1e-3
+
+
+def compare_runs(header, ref, other, discrete, ref_label, other_label):
+    """Compare every column of `header` (after time) of two runs; returns (problems, n identical,
+    n values). Real columns: |a - b| <= RTOL * max(|a|, |b|, FLOOR * scale); discrete: a == b."""
+    problems = []
+    identical = 0
+    total = 0
+    for name in header[1:]:
+        a, b = ref[name], other[name]
+        if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+            problems.append(f"{name}: non-finite values")
+            continue
+        total += a.size
+        identical += int(np.sum(a == b))
+        if name in discrete:
+            ok = a == b
+        else:
+            scale = max(np.max(np.abs(a)), np.max(np.abs(b)))
+            bound = RTOL * np.maximum(np.maximum(np.abs(a), np.abs(b)), FLOOR * scale)
+            ok = np.abs(a - b) <= bound
+        if not np.all(ok):
+            i = int(np.flatnonzero(~ok)[0])
+            problems.append(
+                f"{name}: {int(np.sum(~ok))} samples differ, first at t={ref['time'][i]!r}: "
+                f"{ref_label} {a[i]!r} {other_label} {b[i]!r}"
+            )
+    if problems:
+        differs = np.zeros(ref["time"].size, dtype=bool)
+        for name in header[1:]:
+            differs |= ref[name] != other[name]
+        if differs.any():
+            i = int(np.flatnonzero(differs)[0])
+            problems.append(f"(the first row that is not bit-identical is t = {ref['time'][i]!r})")
+    return problems, identical, total
+
+
+def discrete_names(md) -> set[str]:
+    return {v.name for v in md.modelVariables if v.type in ("Integer", "Enumeration", "Boolean")}
+
+
+# --------------------------------------------------------------------------------------------
 # the native CLI
 
 
-def run_cli(cli: Path, out_csv: Path, stop_time, output_interval, start_time=None, sets=None):
-    """Run `bearing simulate` and return its CSV as (header, name -> column)."""
-    cmd = [str(cli), "simulate"]
+def run_cli(cli: Path, out_csv: Path, stop_time, output_interval, start_time=None, sets=None,
+            command=("simulate",)):
+    """Run `bearing simulate` (or another subcommand with the same options, e.g. `run-fmu FMU`)
+    and return its CSV as (header, name -> column)."""
+    cmd = [str(cli), *map(str, command)]
     for name, value in (sets or {}).items():
         cmd += ["--set", f"{name}={value!r}" if isinstance(value, float) else f"{name}={value}"]
     if start_time is not None:
