@@ -200,14 +200,15 @@ fn the_csv_has_every_output_at_every_communication_point_as_the_fmu_steps() {
         }
         s
     };
+    // fmpy's loop: points t_n = n h, steps t_(n+1) - t_n (not h itself).
     let h = 1e-4;
     for (n, line) in lines[1..31].iter().enumerate() {
-        let t = n as f64 * h;
+        let (t, next) = (n as f64 * h, (n + 1) as f64 * h);
         assert_eq!(*line, row(t, &sim), "row {n}");
         sim.set_time(t);
-        sim.advance_to(t + h).unwrap();
+        sim.advance_to(t + (next - t)).unwrap();
     }
-    assert_eq!(lines[31], row(29.0 * h + h, &sim));
+    assert_eq!(lines[31], row(30.0 * h, &sim));
     assert!(lines[31].starts_with("0.003,"), "{}", lines[31]);
 
     // Integer and Boolean columns are integers.

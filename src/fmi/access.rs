@@ -8,7 +8,7 @@
 
 use super::variables::{Quantity, VarType, Variable, N_MAX};
 use crate::model::error::ModelError;
-use crate::model::{BearingModel, Coupling, DefectKind};
+use crate::model::{Coupling, DefectKind};
 use crate::sim::{Outputs, Scenario, Simulator};
 use thiserror::Error;
 
@@ -340,23 +340,20 @@ fn check_integer(v: &Variable, n: i32) -> Result<(), AccessError> {
     Ok(())
 }
 
-/// Builds the model with the new value and rejects it if the model objects to this very field
-/// for a reason of its own (a mass of 0, a width wider than the ball); objections that involve
-/// other fields wait for initialization.
+/// Rejects a parameter value that is impossible on its own (a mass of 0, a negative modulus):
+/// the physics' field checks, which do not relate fields to each other. Objections that involve
+/// other fields (d_o - d_i = 2 D, ...) wait for initialization.
 fn reject_own_errors(v: &Variable, next: &Scenario) -> Result<(), AccessError> {
     if v.causality != super::variables::Causality::Parameter {
         return Ok(());
     }
-    match BearingModel::new(next.params) {
-        Err(e @ (ModelError::NotFinite { field, .. } | ModelError::OutOfRange { field, .. }))
-            if field == v.name =>
-        {
-            Err(AccessError::Invalid {
-                name: v.name.to_string(),
-                source: e,
-            })
-        }
-        _ => Ok(()),
+    match next.params.check_fields() {
+        // Every other field passed these checks when it was set, so an error is this field's.
+        Err(source) => Err(AccessError::Invalid {
+            name: v.name.to_string(),
+            source,
+        }),
+        Ok(()) => Ok(()),
     }
 }
 

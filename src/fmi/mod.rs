@@ -1,12 +1,15 @@
 //! The FMI 2.0 Co-Simulation boundary. Everything `unsafe` in the crate lives below here.
+// Errors at the boundary carry their context (names, values) for the host's log; they are
+// built on the cold path only, so their size does not matter.
+#![allow(clippy::result_large_err)]
 
 pub mod access;
 pub mod bindings;
 pub mod documentation;
 pub mod fmu_state;
 pub mod functions;
-pub mod instance;
 pub mod importer;
+pub mod instance;
 pub mod log_categories;
 pub mod logging;
 pub mod model_description;

@@ -2,10 +2,10 @@
 //! defect depth and zone, the ball angle offsets), so the right-hand side does no set-up work.
 
 use super::defect::{Defect, DefectKind};
-use super::error::{check_range, ModelError};
+use super::error::ModelError;
 use super::hertz::{hertz_constants, HertzConstants};
 use super::kinematics::cage_ratio;
-use super::params::{BearingParams, HOUSING, SHAFT};
+use super::params::BearingParams;
 use std::f64::consts::TAU;
 
 /// A bearing ready to simulate. Build it with [`BearingModel::new`], which validates everything.
@@ -38,25 +38,11 @@ pub(crate) struct BallOffset {
 
 impl BearingModel {
     pub fn new(params: BearingParams) -> Result<Self, ModelError> {
+        // Every field on its own first, so that an impossible value is reported as such even
+        // while the geometry is (still) inconsistent; then the relations between fields.
+        params.check_fields()?;
         let geometry = params.geometry.validated()?;
-        let material = params.material.validated()?;
-        check_range("bearing.n", params.exponent, 1.0, 2.0, "must be in [1, 2]")?;
-        check_range(
-            "bearing.K",
-            params.hertz_constant,
-            0.0,
-            f64::MAX,
-            "must be >= 0 (0 = from geometry)",
-        )?;
-        check_range(
-            "cage.phi0",
-            params.cage_phase,
-            -TAU,
-            TAU,
-            "must be in [-2 pi, 2 pi]",
-        )?;
-        params.shaft.validated(SHAFT)?;
-        params.housing.validated(HOUSING)?;
+        let material = params.material;
         let defect = Defect::new(&params.defect, &geometry)?;
         let (hertz, k) = if params.hertz_constant > 0.0 {
             (None, params.hertz_constant)

@@ -43,6 +43,35 @@ impl Default for DefectSpec {
     }
 }
 
+impl DefectSpec {
+    /// The checks each field passes on its own.
+    pub fn check_fields(&self) -> Result<(), ModelError> {
+        let spec = self;
+        check_range(
+            "defect.width",
+            spec.width,
+            0.0,
+            10e-3,
+            "must be in [0, 10 mm]",
+        )?;
+        check_range(
+            "defect.angle",
+            spec.angle,
+            -TAU,
+            TAU,
+            "must be in [-2 pi, 2 pi]",
+        )?;
+        check_range(
+            "defect.depth",
+            spec.depth,
+            0.0,
+            1e-3,
+            "must be in [0, 1 mm] (0 = eq. 19)",
+        )?;
+        Ok(())
+    }
+}
+
 /// The depth of eq. (19): Delta = D/2 - D/2 cos(phi_ball/2), phi_ball = W/(D/2), i.e. the sag of
 /// the ball (radius D/2) over a chord of width W.
 pub fn depth_from_width(ball_diameter: f64, width: f64) -> f64 {
@@ -73,27 +102,8 @@ pub struct Defect {
 
 impl Defect {
     pub fn new(spec: &DefectSpec, geometry: &Geometry) -> Result<Self, ModelError> {
-        let width = check_range(
-            "defect.width",
-            spec.width,
-            0.0,
-            10e-3,
-            "must be in [0, 10 mm]",
-        )?;
-        let angle = check_range(
-            "defect.angle",
-            spec.angle,
-            -TAU,
-            TAU,
-            "must be in [-2 pi, 2 pi]",
-        )?;
-        let given = check_range(
-            "defect.depth",
-            spec.depth,
-            0.0,
-            1e-3,
-            "must be in [0, 1 mm] (0 = eq. 19)",
-        )?;
+        spec.check_fields()?;
+        let (width, angle, given) = (spec.width, spec.angle, spec.depth);
         if spec.kind != DefectKind::None && width <= 0.0 {
             return Err(ModelError::OutOfRange {
                 field: "defect.width",

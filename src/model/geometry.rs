@@ -44,12 +44,12 @@ impl Default for Geometry {
 }
 
 impl Geometry {
-    /// Checks every field and their consistency; returns the geometry unchanged if valid.
-    pub fn validated(self) -> Result<Self, ModelError> {
-        let d = check_positive("bearing.D", self.ball_diameter)?;
-        let dm = check_positive("bearing.d_m", self.pitch_diameter)?;
-        let di = check_positive("bearing.d_i", self.inner_diameter)?;
-        let d_o = check_positive("bearing.d_o", self.outer_diameter)?;
+    /// The checks each field passes on its own (no relation between fields).
+    pub fn check_fields(&self) -> Result<(), ModelError> {
+        check_positive("bearing.D", self.ball_diameter)?;
+        check_positive("bearing.d_m", self.pitch_diameter)?;
+        check_positive("bearing.d_i", self.inner_diameter)?;
+        check_positive("bearing.d_o", self.outer_diameter)?;
         if self.n_balls == 0 {
             return Err(ModelError::OutOfRange {
                 field: "bearing.Nb",
@@ -78,6 +78,18 @@ impl Geometry {
             1e-3,
             "must be in [-50 um, 1 mm]",
         )?;
+        Ok(())
+    }
+
+    /// Checks every field and their consistency; returns the geometry unchanged if valid.
+    pub fn validated(self) -> Result<Self, ModelError> {
+        self.check_fields()?;
+        let (d, dm, di, d_o) = (
+            self.ball_diameter,
+            self.pitch_diameter,
+            self.inner_diameter,
+            self.outer_diameter,
+        );
         if di >= d_o {
             return Err(ModelError::InconsistentGeometry {
                 field: "bearing.d_i",

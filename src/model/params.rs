@@ -1,8 +1,9 @@
 //! All physical parameters of the bearing system, with the defaults of `physics.md`.
 
 use super::defect::DefectSpec;
-use super::error::{check_non_negative, check_positive, ModelError};
+use super::error::{check_non_negative, check_positive, check_range, ModelError};
 use super::geometry::{Geometry, Material};
+use std::f64::consts::TAU;
 
 /// A lumped body on its support to ground (the paper's Fig. 1).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,6 +69,34 @@ impl Default for BearingParams {
             shaft_coupling: Coupling::Integrated,
             housing_coupling: Coupling::Integrated,
         }
+    }
+}
+
+impl BearingParams {
+    /// The checks each field passes on its own, without relating fields to each other (those
+    /// are in [`super::BearingModel::new`]): a value that fails here is impossible whatever
+    /// the other fields are.
+    pub fn check_fields(&self) -> Result<(), ModelError> {
+        self.geometry.check_fields()?;
+        self.material.validated()?;
+        check_range("bearing.n", self.exponent, 1.0, 2.0, "must be in [1, 2]")?;
+        check_range(
+            "bearing.K",
+            self.hertz_constant,
+            0.0,
+            f64::MAX,
+            "must be >= 0 (0 = from geometry)",
+        )?;
+        check_range(
+            "cage.phi0",
+            self.cage_phase,
+            -TAU,
+            TAU,
+            "must be in [-2 pi, 2 pi]",
+        )?;
+        self.shaft.validated(SHAFT)?;
+        self.housing.validated(HOUSING)?;
+        self.defect.check_fields()
     }
 }
 

@@ -7,6 +7,8 @@
 //! - `bearing fmu`: package, then run the FMU's DefaultExperiment into
 //!   `fmu-out/DeepGrooveBallBearing_default.csv`.
 //! - `bearing variables`: the variable table.
+//! - `bearing study paper --out results/paper`: the paper's grid through the packaged FMU
+//!   (figures, report.md; see `bearing_fmu::study`).
 //!
 //! Errors print one line on stderr; exit code 2 for bad input, 1 for a failed run.
 
@@ -14,9 +16,9 @@ mod args;
 mod config;
 mod error;
 mod fmu;
-mod grid;
 mod native;
 mod output;
+mod study;
 mod variables;
 
 use clap::Parser;
@@ -53,6 +55,7 @@ fn run(cli: Cli) -> Result<()> {
             println!("{}", fmu::describe(&s.result));
         }
         Command::Variables => variables::print(),
+        Command::Study(a) => println!("{}", study::describe(&study::run(&a)?)),
     }
     Ok(())
 }

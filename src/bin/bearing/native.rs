@@ -18,8 +18,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use crate::args::SimulateArgs;
 use crate::config;
 use crate::error::{from_sim_new, CliError, Result};
-use crate::grid::Grid;
 use crate::output::AtomicFile;
+use bearing_fmu::grid::{Grid, GridError};
 
 /// What a finished run reports.
 pub struct Summary {
@@ -98,7 +98,14 @@ fn progress_bar(steps: usize, enabled: bool) -> ProgressBar {
 
 /// Runs the simulation and writes the CSV.
 pub fn run(args: &SimulateArgs) -> Result<Summary> {
-    let grid = Grid::new(args.start_time, args.stop_time, args.output_interval)?;
+    let grid = Grid::new(args.start_time, args.stop_time, args.output_interval).map_err(|e| {
+        let flag = match e {
+            GridError::Start(_) => "--start-time",
+            GridError::Stop { .. } => "--stop-time",
+            GridError::Interval(_) | GridError::TooMany { .. } => "--output-interval",
+        };
+        CliError::Usage(format!("{flag}: {e}"))
+    })?;
     let scenario = scenario(args)?;
     let mut sim = Simulator::new(&scenario, grid.start).map_err(from_sim_new)?;
     let outputs = output_variables();
@@ -132,7 +139,7 @@ pub fn run(args: &SimulateArgs) -> Result<Summary> {
             bar.set_message(format!("{:.4}", t + h));
         }
     }
-    let t_end = grid.end();
+    let t_end = grid.point(grid.steps);
     write_row(file.writer(), t_end, &sim, &outputs).map_err(|e| file.write_error(e))?;
     bar.finish_and_clear();
     let path = file.commit()?;

@@ -7,6 +7,7 @@ use super::error::{ImporterError, Result};
 use super::instance::{Fmu, Instance, InstanceOptions};
 use super::logger::LogRecord;
 use super::model_description::{ModelDescription, ScalarVariable, Value, VariableType};
+use crate::grid::Grid;
 
 /// What to run; `None`/empty fields default to the FMU's `DefaultExperiment` and outputs.
 #[derive(Debug, Clone, Default)]
@@ -104,18 +105,6 @@ pub fn simulate(fmu_path: impl AsRef<Path>, options: &RunOptions) -> Result<SimR
 
 /// The number of communication steps from `start` to `stop` with step `h`: `(stop - start)/h`
 /// rounded when it is an integer up to rounding error, else rounded up (the last step shorter).
-fn step_count(start: f64, stop: f64, h: f64) -> usize {
-    let ratio = (stop - start) / h;
-    let nearest = ratio.round();
-    let n = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
-        nearest
-    } else {
-        ratio.ceil()
-    };
-    // A count beyond usize is impossible to run anyway; the cast saturates.
-    n as usize
-}
-
 /// The value references of the recorded variables, grouped by how they are read.
 struct Recorder<'a> {
     vars: Vec<&'a ScalarVariable>,
@@ -252,16 +241,7 @@ pub fn simulate_fmu(fmu: &Fmu, options: &RunOptions) -> Result<SimResult> {
         .output_interval
         .or(de.step_size)
         .unwrap_or((stop - start) / 500.0);
-    if !(start.is_finite() && stop.is_finite() && stop >= start) {
-        return Err(ImporterError::Experiment(format!(
-            "start {start} and stop {stop}: need finite times with stop >= start"
-        )));
-    }
-    if !(h.is_finite() && h > 0.0) {
-        return Err(ImporterError::Experiment(format!(
-            "output interval {h} must be positive"
-        )));
-    }
+    let grid = Grid::new(start, stop, h).map_err(|e| ImporterError::Experiment(e.to_string()))?;
     let recorder = Recorder::new(md, &options.outputs)?;
     let instance_options = InstanceOptions {
         logging_on: options.logging_on,
@@ -280,23 +260,15 @@ pub fn simulate_fmu(fmu: &Fmu, options: &RunOptions) -> Result<SimResult> {
     let status = instance.exit_initialization_mode()?;
     instance.check("fmi2ExitInitializationMode", status)?;
 
-    let steps = step_count(start, stop, h);
-    let mut rows = Vec::with_capacity(steps.saturating_add(1).min(1 << 20));
-    for n in 0..steps {
-        let t = start + n as f64 * h;
+    // fmpy's loop: doStep(t_n, t_(n+1) - t_n) on t_n = T0 + n DT (see crate::grid).
+    let mut rows = Vec::with_capacity(grid.steps.saturating_add(1).min(1 << 20));
+    for n in 0..grid.steps {
+        let t = grid.point(n);
         rows.push(recorder.row(&mut instance, t)?);
-        // The last step ends exactly at stop when the interval does not divide the run.
-        let step = if n + 1 == steps { (stop - t).min(h) } else { h };
-        let step = if step > 0.0 { step } else { h };
-        let status = instance.do_step(t, step)?;
+        let status = instance.do_step(t, grid.step(n))?;
         instance.check("fmi2DoStep", status)?;
     }
-    let t_end = if steps == 0 {
-        start
-    } else {
-        let last = start + (steps - 1) as f64 * h;
-        last + if (stop - last) < h { stop - last } else { h }
-    };
+    let t_end = grid.point(grid.steps);
     rows.push(recorder.row(&mut instance, t_end)?);
     let status = instance.terminate()?;
     instance.check("fmi2Terminate", status)?;
@@ -310,15 +282,6 @@ pub fn simulate_fmu(fmu: &Fmu, options: &RunOptions) -> Result<SimResult> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn step_counts_tolerate_rounding_and_round_up_otherwise() {
-        assert_eq!(step_count(0.0, 0.36, 1e-4), 3600);
-        assert_eq!(step_count(0.0, 1.0, 0.1), 10);
-        assert_eq!(step_count(0.0, 1.0, 0.3), 4);
-        assert_eq!(step_count(0.0, 0.0, 0.1), 0);
-        assert_eq!(step_count(2.0, 3.0, 0.25), 4);
-    }
 
     #[test]
     fn csv_has_a_header_and_round_trip_numbers() {
