@@ -22,8 +22,8 @@ if [ ! -f "$FMU" ]; then
     exit 1
 fi
 
-section "cargo test --release (all Rust tests)"
-cargo test --release
+section "cargo test (all Rust tests; dev profile: debug assertions on)"
+cargo test
 
 section "cargo clippy --all-targets -- -D warnings"
 cargo clippy --all-targets -- -D warnings
