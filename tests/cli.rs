@@ -416,3 +416,63 @@ fn run_fmu_without_an_fmu_is_a_usage_error() {
     assert!(stderr(&o).contains("none.fmu"));
     assert_eq!(dir.files(), Vec::<String>::new());
 }
+
+#[test]
+fn simulate_and_the_packaged_fmu_write_byte_identical_csvs() {
+    let dir = TestDir::new("fmu");
+    // The cdylib cargo built for these tests sits beside the binary (or in deps/).
+    let profile_dir = Path::new(BIN).parent().unwrap();
+    let o = bearing(&[
+        "package",
+        "--profile-dir",
+        profile_dir.to_str().unwrap(),
+        "--out-dir",
+        dir.0.to_str().unwrap(),
+    ]);
+    assert_success(&o);
+    let fmu = String::from_utf8(o.stdout).unwrap().trim().to_owned();
+    assert!(fmu.ends_with("DeepGrooveBallBearing.fmu"), "{fmu}");
+
+    let sets = [
+        "--set",
+        "defect.kind=outer",
+        "--set",
+        "bearing.Pd=30e-6",
+        "--set",
+        "shaft.speed=200",
+    ];
+    let native = dir.path("native.csv");
+    assert_success(&simulate(&native, "0.02", "1e-4", &sets));
+    let via_fmu = dir.path("fmu.csv");
+    let mut args = vec![
+        "run-fmu",
+        fmu.as_str(),
+        "--stop-time",
+        "0.02",
+        "--output-interval",
+        "1e-4",
+        "--out",
+        via_fmu.to_str().unwrap(),
+    ];
+    args.extend_from_slice(&sets);
+    assert_success(&bearing(&args));
+    let (a, b) = (
+        std::fs::read_to_string(&native).unwrap(),
+        std::fs::read_to_string(&via_fmu).unwrap(),
+    );
+    assert_eq!(a.lines().count(), 202);
+    assert!(a == b, "the native and the FMU CSV differ");
+
+    // A value the FMU refuses at set time is a usage error naming the variable.
+    let o = bearing(&[
+        "run-fmu",
+        fmu.as_str(),
+        "--out",
+        dir.path("bad.csv").to_str().unwrap(),
+        "--set",
+        "bearing.Nb=0",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("bearing.Nb"), "{}", stderr(&o));
+    assert!(!dir.path("bad.csv").exists());
+}

@@ -1,10 +1,10 @@
 //! `bearing simulate`: the native run, stepped exactly as an FMI host steps the FMU so that the
-//! CSV is bit-identical to the FMU's.
+//! CSV is bit-identical to the FMU's (`bearing run-fmu` on the same settings writes the same bytes).
 //!
-//! The host (fmpy, the crate's importer) calls `fmi2DoStep(t_n, h)` with t_n = T0 + n h, and the
-//! FMU sets its time to t_n and integrates to t_n + h; here: `sim.set_time(t_n)` then
-//! `sim.advance_to(t_n + h)`. The outputs are written at each t_n before the step, and once more
-//! after the last step.
+//! The host (fmpy, the crate's importer) calls `fmi2DoStep(t_n, h_n)` on the grid of
+//! [`bearing_fmu::grid`] (t_n = T0 + n DT, h_n = t_(n+1) - t_n), and the FMU sets its time to
+//! t_n and integrates to t_n + h_n; here: `sim.set_time(t_n)` then `sim.advance_to(t_n + h_n)`.
+//! The outputs are written at each t_n before the step, and once more at t_N after the last step.
 
 use std::io::Write;
 use std::path::PathBuf;
