@@ -5,6 +5,8 @@
 //! T0 + N DT would pass T by more than rounding. The run ends when t_n reaches T (within 1e-9
 //! relative, Python's `math.isclose`).
 
+#![forbid(unsafe_code)]
+
 use thiserror::Error;
 
 /// More steps than this is certainly a mistake in the arguments.

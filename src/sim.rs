@@ -1,6 +1,8 @@
 //! The simulation driver shared by the native CLI and the FMU: a validated model, its state,
 //! the inputs held over the current interval, and the outputs at the current instant.
 
+#![forbid(unsafe_code)]
+
 use crate::model::dynamics::{
     State, N_STATES, THETA_C, THETA_S, VXH, VXS, VYH, VYS, XH, XS, YH, YS,
 };

@@ -370,6 +370,32 @@ getter!(
     |_| std::ptr::null()
 );
 
+/// The call trace of a setter: the value references and values, as fmpy's call logger shows
+/// them (at most 32 of each).
+///
+/// # Safety
+/// As for [`input`]: non-NULL arrays hold `n` elements.
+unsafe fn trace_set<T: std::fmt::Debug>(
+    f: Func,
+    vr: *const fmi2ValueReference,
+    value: *const T,
+    n: usize,
+) -> String {
+    let shown = n.min(32);
+    // SAFETY: the caller's contract; a NULL array is shown as None.
+    let (vrs, values) = unsafe {
+        (
+            input(f, "vr", vr, shown).ok(),
+            input(f, "value", value, shown).ok(),
+        )
+    };
+    let more = if n > shown { ", ..." } else { "" };
+    format!(
+        "{}(nvr={n}, vr={vrs:?}{more}, value={values:?}{more})",
+        f.name()
+    )
+}
+
 macro_rules! setter {
     ($name:ident, $func:expr, $t:ty, $convert:expr) => {
         #[no_mangle]
@@ -386,7 +412,7 @@ macro_rules! setter {
                 with_instance(
                     c,
                     f,
-                    || format!("{}(nvr={nvr})", f.name()),
+                    || trace_set(f, vr, value, nvr),
                     |inst| {
                         let vrs = input(f, "vr", vr, nvr)?;
                         let values: Vec<Value> = input(f, "value", value, nvr)?

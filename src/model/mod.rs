@@ -1,5 +1,7 @@
 //! The physics of the bearing, after Rehab, Tian, Ball & Gu (2015). Plain Rust: no FFI, no FMI.
 
+#![forbid(unsafe_code)]
+
 /// The largest ball count of this build: `BEARING_N_MAX` at compile time, 9 (the 6206) by default.
 pub const N_MAX: usize = parse_n_max(option_env!("BEARING_N_MAX"));
 

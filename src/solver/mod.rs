@@ -2,6 +2,8 @@
 //! [`advance`] takes fixed steps and shortens the last one so that it never passes the requested
 //! time (a communication point in the FMU).
 
+#![forbid(unsafe_code)]
+
 pub mod rk4;
 
 pub use rk4::Rk4;
