@@ -118,7 +118,7 @@ fn lookup(a: &Assignment) -> Result<&'static Variable> {
 fn parse(a: &Assignment, var: &Variable) -> Result<Value> {
     parse_value(var, &a.text).map_err(|source| CliError::Value {
         origin: a.origin.clone(),
-        source,
+        source: Box::new(source),
         hint: match var.ty {
             VarType::Enumeration(e) => format!(
                 " (one of: {})",
@@ -140,7 +140,7 @@ pub fn apply(scenario: &mut Scenario, assignments: &[Assignment]) -> Result<()> 
         let value = parse(a, var)?;
         write(scenario, var, value).map_err(|source| CliError::Value {
             origin: a.origin.clone(),
-            source,
+            source: Box::new(source),
             hint: String::new(),
         })?;
     }

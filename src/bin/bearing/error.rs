@@ -36,7 +36,7 @@ pub enum CliError {
     Value {
         origin: String,
         #[source]
-        source: AccessError,
+        source: Box<AccessError>,
         hint: String,
     },
 
