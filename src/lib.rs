@@ -18,3 +18,4 @@ pub mod grid;
 pub mod model;
 pub mod sim;
 pub mod solver;
+pub mod study;

@@ -30,6 +30,8 @@ pub enum Command {
     Fmu(FmuArgs),
     /// List the variables: name, causality, type, unit, start value, range, description.
     Variables,
+    /// Reproduce a study through the packaged FMU: `bearing study paper --out results/paper`.
+    Study(crate::study::StudyArgs),
 }
 
 /// `NAME=VALUE` pairs, in command-line order (later ones win).

@@ -70,6 +70,10 @@ pub enum CliError {
 
     #[error("running the FMU failed: {0}")]
     Importer(#[from] ImporterError),
+
+    /// A run or step of `bearing study` failed (its message names which).
+    #[error("{0}")]
+    Failed(String),
 }
 
 impl CliError {
@@ -95,7 +99,8 @@ impl CliError {
             CliError::Run { .. }
             | CliError::Io { .. }
             | CliError::Package(_)
-            | CliError::Importer(_) => EXIT_FAILURE,
+            | CliError::Importer(_)
+            | CliError::Failed(_) => EXIT_FAILURE,
         }
     }
 

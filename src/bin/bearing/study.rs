@@ -1,0 +1,236 @@
+//! `bearing study paper`: the paper's grid through the packaged FMU (the work is in
+//! `bearing_fmu::study`; this is the command line around it).
+
+use std::path::{Path, PathBuf};
+
+use bearing_fmu::fmi::package::{find_cdylib, fmu_file_name, package_fmu};
+use bearing_fmu::study::{
+    run_study, CaseOverride, DefectCase, StudyConfig, StudyError, StudyOutcome,
+};
+use clap::{Args, Subcommand};
+
+use crate::error::{CliError, Result};
+
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    #[command(subcommand)]
+    pub which: StudyWhich,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum StudyWhich {
+    /// Rehab et al. (2015): baseline, outer defect at 0 and 320 degrees, inner defect; 0.6 and
+    /// 2.0 mm; clearances 1, 10, 30, 60 um; 1500 rpm, 1000 N. Runs the packaged FMU, reuses
+    /// finished runs, writes figures, summary.json and report.md.
+    Paper(PaperArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct PaperArgs {
+    /// The output folder (runs/ holds the cached runs).
+    #[arg(long, value_name = "DIR", default_value = "results/paper")]
+    pub out: PathBuf,
+
+    /// The packaged FMU (default: fmu-out/DeepGrooveBallBearing.fmu, packaged from the cdylib
+    /// next to this executable when missing).
+    #[arg(long, value_name = "FMU")]
+    pub fmu: Option<PathBuf>,
+
+    /// Clearances bearing.Pd in um, comma-separated (default: 1,10,30,60).
+    #[arg(
+        long,
+        value_name = "UM,...",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub clearances: Option<Vec<f64>>,
+
+    /// Defects, comma-separated: outer[@DEG], inner[@DEG] (default: outer@0,outer@320,inner).
+    #[arg(long, value_name = "DEFECT,...", value_delimiter = ',')]
+    pub defects: Option<Vec<String>>,
+
+    /// Defect widths in mm, comma-separated (default: 0.6,2.0).
+    #[arg(
+        long,
+        value_name = "MM,...",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub widths: Option<Vec<f64>>,
+
+    /// Leave out the baseline (no defect).
+    #[arg(long)]
+    pub no_baseline: bool,
+
+    /// Stop time of the spectrum runs, s (default 1.5).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub stop_time: Option<f64>,
+
+    /// Start-up transient discarded from the spectrum runs, s (default 0.5).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub settle: Option<f64>,
+
+    /// Output interval of the spectrum runs, s (default 1e-4).
+    #[arg(long, value_name = "DT", allow_negative_numbers = true)]
+    pub output_interval: Option<f64>,
+
+    /// A start value for every run, e.g. `--set shaft.k=7.42e7`. Repeatable.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+
+    /// A start value for one case, e.g. `--set-case inner_w2.0_pd10:housing.c=3000`.
+    #[arg(long = "set-case", value_name = "CASE:NAME=VALUE")]
+    pub set_case: Vec<String>,
+
+    /// Skip the paper-length (0.36 s) waveform runs and figures.
+    #[arg(long)]
+    pub no_waveforms: bool,
+
+    /// Skip the sensitivity variants.
+    #[arg(long)]
+    pub no_variants: bool,
+
+    /// Skip the sampling check (the large outer defect sampled at 10 us).
+    #[arg(long)]
+    pub no_sampling_check: bool,
+
+    /// Do not draw figures.
+    #[arg(long)]
+    pub no_figures: bool,
+
+    /// Worker threads, each with its own FMU instance (default: the number of cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+
+    /// Recompute every run even when runs/ has it.
+    #[arg(long)]
+    pub rerun: bool,
+
+    /// Do not show a progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}
+
+fn name_value(arg: &str, what: &str) -> Result<(String, String)> {
+    match arg.split_once('=') {
+        Some((n, v)) if !n.trim().is_empty() => Ok((n.trim().to_owned(), v.trim().to_owned())),
+        _ => Err(CliError::Usage(format!(
+            "{what} {arg}: expected NAME=VALUE, e.g. {what} shaft.k=7.42e7"
+        ))),
+    }
+}
+
+/// The default FMU, packaged from the cdylib next to this executable when it is missing.
+fn default_fmu() -> Result<PathBuf> {
+    let out_dir = Path::new("fmu-out");
+    let fmu = out_dir.join(fmu_file_name());
+    if fmu.is_file() {
+        return Ok(fmu);
+    }
+    let exe = std::env::current_exe().map_err(CliError::io("cannot locate", "this executable"))?;
+    let dir = exe.parent().unwrap_or(Path::new("."));
+    let cdylib = find_cdylib(dir)?;
+    let fmu = package_fmu(&cdylib, out_dir)?;
+    eprintln!("bearing study: packaged {}", fmu.display());
+    Ok(fmu)
+}
+
+/// The configuration from the arguments.
+pub fn config(args: &PaperArgs) -> Result<StudyConfig> {
+    let fmu = match &args.fmu {
+        Some(p) => p.clone(),
+        None => default_fmu()?,
+    };
+    let mut c = StudyConfig::paper(fmu, &args.out);
+    if let Some(v) = &args.clearances {
+        c.clearances = v.iter().map(|um| um * 1e-6).collect();
+    }
+    if let Some(v) = &args.widths {
+        c.widths = v.iter().map(|mm| mm * 1e-3).collect();
+    }
+    if let Some(v) = &args.defects {
+        c.defects = v
+            .iter()
+            .map(|s| s.parse::<DefectCase>())
+            .collect::<std::result::Result<_, _>>()?;
+    }
+    c.baseline = !args.no_baseline;
+    if let Some(t) = args.stop_time {
+        c.stop_time = t;
+    }
+    if let Some(s) = args.settle {
+        c.settle = s;
+    }
+    if let Some(dt) = args.output_interval {
+        c.output_interval = dt;
+    }
+    c.set = args
+        .set
+        .iter()
+        .map(|s| name_value(s, "--set"))
+        .collect::<Result<_>>()?;
+    for s in &args.set_case {
+        let (case_id, rest) = s.split_once(':').ok_or_else(|| {
+            CliError::Usage(format!(
+                "--set-case {s}: expected CASE:NAME=VALUE, e.g. inner_w2.0_pd10:housing.c=3000"
+            ))
+        })?;
+        let (name, value) = name_value(rest, "--set-case CASE:")?;
+        c.case_overrides.push(CaseOverride {
+            case_id: case_id.trim().to_owned(),
+            name,
+            value,
+        });
+    }
+    if args.no_waveforms {
+        c.waveform = None;
+    }
+    if args.no_variants {
+        c.variants.clear();
+    }
+    if args.no_sampling_check {
+        c.sampling_check = None;
+    }
+    c.figures = !args.no_figures;
+    if let Some(n) = args.threads {
+        c.threads = n;
+    }
+    c.rerun = args.rerun;
+    c.progress = !args.no_progress;
+    Ok(c)
+}
+
+/// Runs `bearing study ...`.
+pub fn run(args: &StudyArgs) -> Result<StudyOutcome> {
+    match &args.which {
+        StudyWhich::Paper(a) => Ok(run_study(&config(a)?)?),
+    }
+}
+
+/// What to print after a study.
+pub fn describe(o: &StudyOutcome) -> String {
+    let mut lines = vec![format!(
+        "{} FMU runs: {} simulated, {} reused from {}",
+        o.runs_total,
+        o.runs_computed,
+        o.runs_reused,
+        o.config.out_dir.join("runs").display()
+    )];
+    for c in &o.claims {
+        lines.push(format!("  [{}] {}: {}", c.verdict.text(), c.id, c.summary));
+    }
+    for f in &o.files {
+        lines.push(format!("wrote {}", f.display()));
+    }
+    lines.join("\n")
+}
+
+impl From<StudyError> for CliError {
+    fn from(e: StudyError) -> Self {
+        if e.is_usage() {
+            CliError::Usage(e.to_string())
+        } else {
+            CliError::Failed(e.to_string())
+        }
+    }
+}
