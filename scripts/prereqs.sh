@@ -10,6 +10,8 @@
 #   - python3-venv when Python's ensurepip is missing (Debian strips it from python3),
 #   - the virtual environment .venv in the repository root with the pinned requirements-test.txt
 #     (fmpy, pytest, lxml, numpy),
+#   - valgrind, cc and readelf for scripts/leak_check.sh (prereqs_leak_check, called by
+#     scripts/test.sh only),
 # and exports FMI2_HEADERS_DIR, the `c-code` directory of the installed fmpy wheel, which holds the
 # official FMI 2.0 headers (a Rust test compares our ABI against them; they are not copied here).
 #
@@ -121,6 +123,21 @@ prereqs_headers() {
         fi
     done
     echo "FMI2_HEADERS_DIR=$FMI2_HEADERS_DIR"
+}
+
+# valgrind (memcheck) and a C compiler for scripts/leak_check.sh; used by scripts/test.sh only.
+prereqs_leak_check() {
+    section "prerequisite: valgrind and cc (for scripts/leak_check.sh)"
+    local missing=()
+    command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)
+    command -v cc >/dev/null 2>&1 || missing+=(gcc libc6-dev)
+    command -v readelf >/dev/null 2>&1 || missing+=(binutils)
+    if [ "${#missing[@]}" -eq 0 ]; then
+        echo "valgrind present: $(valgrind --version); cc present: $(command -v cc)"
+        return 0
+    fi
+    echo "installing ${missing[*]}"
+    apt_install "${missing[@]}"
 }
 
 prereqs_all() {

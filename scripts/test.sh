@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs all the tests: the Rust build, unit/integration tests, clippy, rustfmt, the packaged FMU's
-# validation with fmpy, and the FMU-level Python tests (tests/python, fmpy as the importer).
+# validation with fmpy, the FMU-level Python tests (tests/python, fmpy as the importer), and the
+# leak check of the packaged library under valgrind (scripts/leak_check.sh).
 # Installs its prerequisites first (see scripts/prereqs.sh). Fails on the first failing step.
 set -euo pipefail
 
@@ -9,6 +10,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/prereqs.sh"
 cd "$REPO_ROOT"
 
 prereqs_all
+prereqs_leak_check
 
 FMU="fmu-out/DeepGrooveBallBearing.fmu"
 
@@ -56,5 +58,8 @@ elif [ "$rc" -ne 0 ]; then
     echo "error: pytest failed (exit $rc)" >&2
     exit "$rc"
 fi
+
+section "leak check: instantiate/run/free cycles under valgrind (scripts/leak_check.sh)"
+bash scripts/leak_check.sh "$FMU"
 
 section "all tests passed"
