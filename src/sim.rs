@@ -173,25 +173,37 @@ impl Simulator {
         self.time = t;
     }
 
-    /// New input values, held from now on; prescribed bodies jump to the given motion.
+    /// New input values, held from now on. The motion of a prescribed body is taken from the
+    /// inputs only by [`Simulator::prescribe`]: between communication points it moves on as
+    /// `x_in + vx_in (t - t_k)` from the point t_k where its motion was given.
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SimError> {
         check_inputs(&inputs)?;
         self.inputs = inputs;
         Ok(())
     }
 
-    /// The state with prescribed bodies at their prescribed motion.
-    fn effective_state(&self) -> State {
+    /// A host gave new prescribed motion now: the prescribed bodies among `shaft`, `housing`
+    /// move to it (a body that is integrated is not affected).
+    pub fn prescribe(&mut self, shaft: bool, housing: bool) {
         let mut y = self.state;
         self.model.apply_prescribed(&mut y, &self.inputs);
-        y
+        if shaft {
+            for i in [XS, YS, VXS, VYS] {
+                self.state[i] = y[i];
+            }
+        }
+        if housing {
+            for i in [XH, YH, VXH, VYH] {
+                self.state[i] = y[i];
+            }
+        }
     }
 
     /// Integrates to exactly `t_end`. On error the simulator keeps its state and time from
     /// before the call. Returns the number of RK4 steps.
     pub fn advance_to(&mut self, t_end: f64) -> Result<usize, SimError> {
         let mut t = self.time;
-        let mut y = self.effective_state();
+        let mut y = self.state;
         let system = HeldInputs {
             model: &self.model,
             inputs: &self.inputs,
@@ -204,7 +216,7 @@ impl Simulator {
 
     /// The outputs now, the accelerations from the equations of motion.
     pub fn outputs(&self) -> Outputs {
-        let y = self.effective_state();
+        let y = self.state;
         let d = self.model.derivatives(&y, &self.inputs);
         let mut q_max = 0.0_f64;
         let mut n_loaded = 0;
@@ -241,7 +253,7 @@ impl Simulator {
     /// the ball count are set to 0).
     pub fn ball_loads(&self, out: &mut [f64]) {
         out.fill(0.0);
-        let y = self.effective_state();
+        let y = self.state;
         self.model
             .contact_with(y[XS] - y[XH], y[YS] - y[YH], y[THETA_C], y[THETA_S], |b| {
                 if let Some(slot) = out.get_mut(b.index) {

@@ -4,7 +4,7 @@
 use super::access::{self, AccessError, OutputView, Value};
 use super::logging::HostLogger;
 use super::state_machine::{Func, ModelState};
-use super::variables::{by_value_reference, Causality, VarType, Variable};
+use super::variables::{by_value_reference, Causality, Quantity, VarType, Variable};
 use crate::sim::{Scenario, SimError, Simulator};
 use crate::solver::SolverError;
 use thiserror::Error;
@@ -252,6 +252,12 @@ impl Instance {
                     func: func.name(),
                     source,
                 })?;
+            // Prescribed motion given now is the body's motion from now on.
+            let given = |body: &[Quantity]| {
+                vrs.iter()
+                    .any(|&vr| by_value_reference(vr).is_some_and(|r| body.contains(&r.quantity)))
+            };
+            sim.prescribe(given(&SHAFT_MOTION), given(&HOUSING_MOTION));
         }
         self.scenario = next;
         Ok(())
@@ -309,6 +315,19 @@ fn requested_type(func: Func) -> &'static str {
         _ => "String",
     }
 }
+
+const SHAFT_MOTION: [Quantity; 4] = [
+    Quantity::ShaftXIn,
+    Quantity::ShaftYIn,
+    Quantity::ShaftVxIn,
+    Quantity::ShaftVyIn,
+];
+const HOUSING_MOTION: [Quantity; 4] = [
+    Quantity::HousingXIn,
+    Quantity::HousingYIn,
+    Quantity::HousingVxIn,
+    Quantity::HousingVyIn,
+];
 
 /// In debug builds, setting this value reference panics: the tests use it to prove that a panic
 /// becomes `fmi2Fatal` instead of unwinding into the host. Release builds have no such hook.
