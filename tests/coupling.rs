@@ -106,3 +106,54 @@ fn prescribed_motion_is_extrapolated_linearly_over_a_step() {
     sim.advance_to(2e-3).unwrap();
     assert_eq!(sim.outputs().shaft.x, 5e-6);
 }
+
+mod support;
+
+/// Through the FMU: a rotor model owns the shaft and sends its motion every step.
+#[test]
+fn a_host_prescribes_the_shaft_through_the_fmu() {
+    use bearing_fmu::fmi::importer::Status;
+    let mut inst = support::instance("prescribed");
+    let vr = support::vr;
+    assert_eq!(inst.setup_experiment(None, 0.0, None).unwrap(), Status::Ok);
+    assert_eq!(
+        inst.set_integer(&[vr("coupling.shaft")], &[2]).unwrap(),
+        Status::Ok
+    );
+    assert_eq!(inst.enter_initialization_mode().unwrap(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode().unwrap(), Status::Ok);
+    let motion = [vr("shaft.x_in"), vr("shaft.vx_in")];
+    let read = [
+        vr("shaft.x"),
+        vr("shaft.vx"),
+        vr("shaft.ax"),
+        vr("bearing.Fx"),
+    ];
+    let (amp, w, h) = (20e-6, 2.0 * std::f64::consts::PI * 50.0, 1e-4);
+    let mut out = [0.0; 4];
+    let mut peak_force = 0.0_f64;
+    for n in 0..200 {
+        let t = n as f64 * h;
+        let given = [amp * (w * t).sin(), amp * w * (w * t).cos()];
+        assert_eq!(inst.set_real(&motion, &given).unwrap(), Status::Ok);
+        inst.get_real(&read, &mut out).unwrap();
+        // Right after the host sets it, the shaft is where the host says, with no acceleration.
+        assert_eq!(
+            (out[0], out[1], out[2]),
+            (given[0], given[1], 0.0),
+            "t = {t}"
+        );
+        assert_eq!(inst.do_step(t, h).unwrap(), Status::Ok);
+        inst.get_real(&read, &mut out).unwrap();
+        // At the next point, before new inputs: extrapolated linearly over the step.
+        let expected = given[0] + given[1] * h;
+        assert!(
+            (out[0] - expected).abs() < 1e-18,
+            "t = {t}: {} vs {expected}",
+            out[0]
+        );
+        peak_force = peak_force.max(out[3].abs());
+    }
+    // The shaft swung 20 um against a 5 um radial clearance: the balls pushed the housing.
+    assert!(peak_force > 100.0, "peak ball force {peak_force} N");
+}
