@@ -1,7 +1,7 @@
 //! The validated bearing model: parameters plus everything derived from them once (K, the
 //! defect depth and zone, the ball angle offsets), so the right-hand side does no set-up work.
 
-use super::defect::{Defect, DefectKind};
+use super::defect::{wrap_angle, Defect, DefectKind};
 use super::error::ModelError;
 use super::hertz::{hertz_constants, HertzConstants};
 use super::kinematics::cage_ratio;
@@ -32,6 +32,8 @@ pub struct BearingModel {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BallOffset {
     pub angle: f64,
+    /// `angle` wrapped to (-pi, pi], for the defect-zone test.
+    pub wrapped: f64,
     pub cos: f64,
     pub sin: f64,
 }
@@ -56,6 +58,7 @@ impl BearingModel {
                 let angle = TAU * i as f64 / nb as f64 + params.cage_phase;
                 BallOffset {
                     angle,
+                    wrapped: wrap_angle(angle),
                     cos: angle.cos(),
                     sin: angle.sin(),
                 }

@@ -1,6 +1,8 @@
 //! Ball-race contact, eqs. (10)-(13): deflection of each ball and the forces they transmit.
 
 use super::bearing::BearingModel;
+use super::defect::wrap_angle;
+use std::f64::consts::{PI, TAU};
 
 /// One ball at one instant.
 #[derive(Debug, Clone, Copy)]
@@ -41,13 +43,28 @@ impl BearingModel {
     ) -> ContactForce {
         let (sb, cb) = cage_angle.sin_cos();
         let has_defect = self.has_defect();
-        let centre = self.defect.centre(shaft_angle);
+        // Zone test (eqs. 20-21) without a wrap per ball: the cage's angle from the defect
+        // centre is wrapped once, each ball adds its (wrapped) offset, and one correction brings
+        // the sum back to (-pi, pi].
+        let from_centre = if has_defect {
+            wrap_angle(cage_angle - self.defect.centre(shaft_angle))
+        } else {
+            0.0
+        };
         let mut force = ContactForce::default();
         for (index, off) in self.offsets.iter().enumerate() {
             // eq. (5): phi_i = theta_c + 2 pi (i-1)/Nb + phi_0
             let cos = cb * off.cos - sb * off.sin;
             let sin = sb * off.cos + cb * off.sin;
-            let in_defect = has_defect && self.defect.contains(cage_angle + off.angle, centre);
+            let in_defect = has_defect && {
+                let mut a = from_centre + off.wrapped;
+                if a > PI {
+                    a -= TAU;
+                } else if a <= -PI {
+                    a += TAU;
+                }
+                a.abs() <= self.defect.half_angle
+            };
             // eq. (11)
             let mut deflection = dx * cos + dy * sin - self.half_clearance;
             if in_defect {
@@ -82,5 +99,44 @@ impl BearingModel {
         shaft_angle: f64,
     ) -> ContactForce {
         self.contact_with(dx, dy, cage_angle, shaft_angle, |_| {})
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::{BearingModel, BearingParams, DefectKind};
+
+    /// The fast zone test agrees with the defect's own, ball by ball, over many turns.
+    #[test]
+    fn zone_test_matches_the_defect_definition() {
+        for (kind, phase) in [
+            (DefectKind::Outer, 0.0),
+            (DefectKind::Inner, -5.0),
+            (DefectKind::Outer, 6.0),
+        ] {
+            let mut p = BearingParams::default();
+            p.defect.kind = kind;
+            p.defect.width = 2e-3;
+            p.defect.angle = 320f64.to_radians();
+            p.cage_phase = phase;
+            let m = BearingModel::new(p).unwrap();
+            let mut hits = 0;
+            for k in 0..20_000 {
+                let cage = -50.0 + k as f64 * 0.0173;
+                let shaft = 2.5 * cage + 0.3;
+                let centre = m.defect.centre(shaft);
+                m.contact_with(0.0, 0.0, cage, shaft, |b| {
+                    let phi = cage + m.offsets[b.index].angle;
+                    assert_eq!(
+                        b.in_defect,
+                        m.defect.contains(phi, centre),
+                        "cage {cage}, ball {}",
+                        b.index
+                    );
+                    hits += usize::from(b.in_defect);
+                });
+            }
+            assert!(hits > 100, "{kind:?}: {hits}");
+        }
     }
 }
