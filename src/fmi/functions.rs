@@ -745,13 +745,43 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     }
 }
 
-/// A status kind the FMU has no answer for: `fmi2Discard`, as the standard asks.
-fn no_status(inst: &Instance, f: Func, kind: fmi2StatusKind) -> Result<fmi2Status, FmiError> {
-    inst.logger.warning(&format!(
-        "{}: status kind {kind} is not available (this FMU never returns fmi2Pending)",
-        f.name()
-    ));
-    Ok(fmi2Discard)
+/// The body shared by the `fmi2Get*Status` functions: `answer` gives the value for a status
+/// kind, or `None` when the FMU has none for it, which the standard answers with `fmi2Discard`.
+///
+/// # Safety
+/// As for [`with_instance`]; a non-NULL `value` is writable.
+unsafe fn status<T>(
+    c: fmi2Component,
+    f: Func,
+    kind: fmi2StatusKind,
+    value: *mut T,
+    answer: impl FnOnce(&Instance) -> Option<T>,
+) -> fmi2Status {
+    // SAFETY: the contract of `with_instance` is the host's contract for `c`.
+    unsafe {
+        with_instance(
+            c,
+            f,
+            || format!("{}(s={kind})", f.name()),
+            |inst| {
+                let value = non_null(f, "value", value)?;
+                match answer(inst) {
+                    Some(v) => {
+                        // SAFETY: non-NULL and writable (this function's contract).
+                        *value = v;
+                        Ok(fmi2OK)
+                    }
+                    None => {
+                        inst.logger.warning(&format!(
+                        "{}: status kind {kind} is not available (this FMU never returns fmi2Pending)",
+                        f.name()
+                    ));
+                        Ok(fmi2Discard)
+                    }
+                }
+            },
+        )
+    }
 }
 
 #[no_mangle]
@@ -760,19 +790,8 @@ pub unsafe extern "C" fn fmi2GetStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    let f = Func::GetStatus;
-    // SAFETY: the contract of `with_instance` is the host's contract for `c`.
-    unsafe {
-        with_instance(
-            c,
-            f,
-            || format!("{}(s={s})", f.name()),
-            |inst| {
-                non_null(f, "value", value)?;
-                no_status(inst, f, s)
-            },
-        )
-    }
+    // SAFETY: the host's contract, passed on.
+    unsafe { status(c, Func::GetStatus, s, value, |_| None) }
 }
 
 #[no_mangle]
@@ -781,23 +800,11 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    let f = Func::GetRealStatus;
-    // SAFETY: the contract of `with_instance` is the host's contract for `c`.
+    // SAFETY: the host's contract, passed on.
     unsafe {
-        with_instance(
-            c,
-            f,
-            || format!("{}(s={s})", f.name()),
-            |inst| {
-                let value = non_null(f, "value", value)?;
-                if s != fmi2LastSuccessfulTime {
-                    return no_status(inst, f, s);
-                }
-                // SAFETY: non-NULL, the host's writable fmi2Real.
-                *value = inst.time();
-                Ok(fmi2OK)
-            },
-        )
+        status(c, Func::GetRealStatus, s, value, |inst| {
+            (s == fmi2LastSuccessfulTime).then(|| inst.time())
+        })
     }
 }
 
@@ -807,19 +814,8 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    let f = Func::GetIntegerStatus;
-    // SAFETY: the contract of `with_instance` is the host's contract for `c`.
-    unsafe {
-        with_instance(
-            c,
-            f,
-            || format!("{}(s={s})", f.name()),
-            |inst| {
-                non_null(f, "value", value)?;
-                no_status(inst, f, s)
-            },
-        )
-    }
+    // SAFETY: the host's contract, passed on.
+    unsafe { status(c, Func::GetIntegerStatus, s, value, |_| None) }
 }
 
 #[no_mangle]
@@ -828,23 +824,11 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    let f = Func::GetBooleanStatus;
-    // SAFETY: the contract of `with_instance` is the host's contract for `c`.
+    // SAFETY: the host's contract, passed on.
     unsafe {
-        with_instance(
-            c,
-            f,
-            || format!("{}(s={s})", f.name()),
-            |inst| {
-                let value = non_null(f, "value", value)?;
-                if s != fmi2Terminated {
-                    return no_status(inst, f, s);
-                }
-                // SAFETY: non-NULL, the host's writable fmi2Boolean.
-                *value = fmi2Boolean::from(inst.model_terminated);
-                Ok(fmi2OK)
-            },
-        )
+        status(c, Func::GetBooleanStatus, s, value, |inst| {
+            (s == fmi2Terminated).then(|| fmi2Boolean::from(inst.model_terminated))
+        })
     }
 }
 
@@ -854,19 +838,8 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    let f = Func::GetStringStatus;
-    // SAFETY: the contract of `with_instance` is the host's contract for `c`.
-    unsafe {
-        with_instance(
-            c,
-            f,
-            || format!("{}(s={s})", f.name()),
-            |inst| {
-                non_null(f, "value", value)?;
-                no_status(inst, f, s)
-            },
-        )
-    }
+    // SAFETY: the host's contract, passed on.
+    unsafe { status(c, Func::GetStringStatus, s, value, |_| None) }
 }
 
 // Every export against the standard's function type: a signature that drifts does not build.
