@@ -7,7 +7,8 @@
 //!   bytes, random buffers with and without a valid header. Every buffer that differs from the
 //!   original must be rejected with exactly fmi2Error (with a logged reason), into a NULL handle
 //!   as well as into an existing state, which must stay as it was; the unmodified buffer must be
-//!   accepted. BEARING_STATE_FUZZ_CASES cases, default 10,000 (the CI size, ~0.3 s in release).
+//!   accepted. BEARING_STATE_FUZZ_CASES cases, default 10,000 (the CI size; 0.3 s in release,
+//!   0.6 s in the dev profile).
 //! - `every_truncation_and_every_bit_flip_is_rejected`: exhaustively, for each of the four
 //!   valid buffers, every truncated length and every single-bit flip (22,968 buffers of 594 to
 //!   682 bytes, well under 1 s).

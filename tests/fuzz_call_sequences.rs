@@ -23,10 +23,11 @@
 //! succeed in every state reached) and reused for a short normal simulation whose outputs must
 //! equal, bit for bit, those of a fresh instance.
 //!
-//! Size and runtime: PROPTEST_CASES sequences (default 256, the CI size) of 1..=48 operations
-//! each (about 25 on average, ~32 FMI calls per sequence counting the macro operations and the
-//! checks); the test prints the totals. Measured: about 10 s in release on 2 shared cores.
-//! A longer run (no shrinking limit changes, same checks):
+//! Size and runtime: PROPTEST_CASES sequences (default 2,000, the CI size), each of 0..=3
+//! plausible settings, usually a boot to stepComplete, then 1..=40 random operations (about 39
+//! FMI calls per sequence counting the macro operations and the helper queries); the test
+//! prints the totals. Measured on 2 shared cores: about 77,000 FMI calls in 2.3 s in release,
+//! 6.8 s in the dev profile `cargo test` uses. A longer run (same checks):
 //!
 //!     PROPTEST_CASES=20000 cargo test --release --test fuzz_call_sequences -- --nocapture
 //!

@@ -6,11 +6,11 @@
 //!   (communication points k * 1e-3 s, 60,000 steps): every step returns fmi2OK, and every
 //!   output (Real, Integer, Boolean) at every 1e-3 s point is finite and within physical
 //!   bounds; the defect is engaged periodically throughout. This needs 1e7 internal RK4 steps,
-//!   so it runs the release cdylib: when the test itself is built in release (as
-//!   scripts/test.sh does) it is the one of this build; a debug test run uses
-//!   target/release/libbearing_fmu.so and fails with instructions when that is missing.
-//!   Measured: about 10 s in release on 2 shared cores (a debug cdylib would take several
-//!   minutes).
+//!   so it runs the release cdylib: the one of this build when the test itself is built in
+//!   release, else target/release/libbearing_fmu.so (scripts/test.sh runs `cargo build
+//!   --release` before `cargo test`, so it is current there); when that is missing the test
+//!   fails with instructions. Measured: 7-10 s on 2 shared cores (an unoptimised cdylib would
+//!   take minutes).
 //! - `a_solution_that_becomes_non_finite_is_discarded_with_a_logged_reason`: with
 //!   solver.step = 1e-3 (far beyond the RK4 stability limit of the contact modes) the solution
 //!   overflows after some steps: that fmi2DoStep returns fmi2Discard, a logged message says why,
@@ -55,8 +55,8 @@ fn release_fmu() -> &'static Fmu {
                     panic!(
                     "the long run needs the release cdylib (1e7 RK4 steps; a debug build takes \
                      minutes) and none of {candidates:?} exists: run `cargo build --release --lib` \
-                     first, or run this test with `cargo test --release --test long_run` (as \
-                     scripts/test.sh does). Note that a target/release library older than the \
+                     first (scripts/test.sh does), or run this test with `cargo test --release --test \
+                     long_run`. Note that a target/release library older than the \
                      sources is used as it is."
                 )
                 })
