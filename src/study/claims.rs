@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use super::analysis::{CaseAnalysis, Line};
 use super::grid::{round_to, trim_float, DefectCase, DefectSite, Group, Variant};
+use super::statics::{self, StaticLoads};
 use super::StudyConfig;
 
 /// A sideband counts as found when it peaks within one bin of BPFI +- f_s at this many times
@@ -101,7 +102,9 @@ pub fn paper_variants() -> Vec<Variant> {
         Variant {
             name: "shaftk".into(),
             description: "shaft supported to ground by Sawalhi & Randall's stiffness \
-                          (7.42e7 N/m) instead of 0"
+                          (7.42e7 N/m) instead of 0; the support alone carries the 1000 N at \
+                          13.5 um, so once Pd/2 exceeds that the balls lose contact and the \
+                          housing is silent (amplitudes 0)"
                 .into(),
             defects: vec![
                 DefectCase::outer(0.0),
@@ -143,6 +146,15 @@ fn trend(values: &[f64]) -> Trend {
         Trend::Down
     } else {
         Trend::Mixed
+    }
+}
+
+/// The verb for "n series ...".
+fn trend_verb(t: Trend) -> &'static str {
+    match t {
+        Trend::Up => "grow",
+        Trend::Down => "shrink",
+        Trend::Mixed => "are not monotonic",
     }
 }
 
@@ -244,6 +256,62 @@ fn harmonic_trends(
     (ok, total, lines)
 }
 
+/// Supplementary rows: the envelope's line at the fault frequency against clearance (not counted
+/// in the verdict, which is about the acceleration harmonics the paper plots).
+fn envelope_rows(cases: &[CaseAnalysis], group: &Group, defect: &DefectCase) -> Vec<String> {
+    let mut lines = Vec::new();
+    for w in widths_of(cases, group, defect) {
+        let s = series(cases, group, defect, Some(w));
+        if s.len() < 2 {
+            continue;
+        }
+        let values: Vec<f64> = s.iter().map(|c| c.envelope[0].amplitude).collect();
+        lines.push(format!(
+            "| {} mm | envelope 1 x {} (not counted) | {} | {} | {:+.0} % |",
+            mm(w),
+            fault_name(defect),
+            values
+                .iter()
+                .map(|v| sig(*v))
+                .collect::<Vec<_>>()
+                .join(" → "),
+            trend_text(trend(&values)),
+            100.0 * (values[values.len() - 1] / values[0] - 1.0),
+        ));
+    }
+    lines
+}
+
+/// The quasi-static load distribution as a table, with the loads at `angles`.
+fn statics_table(statics: &[StaticLoads], angles: &[f64]) -> String {
+    let mut head = "| Pd (µm) | δ_r (µm) | load zone ± (°) | balls loaded |".to_owned();
+    let mut rule = "|---|---|---|---|".to_owned();
+    for a in angles {
+        head.push_str(&format!(" Q at {a}° (N) |"));
+        rule.push_str("---|");
+    }
+    let mut out = vec![head, rule];
+    for s in statics {
+        let mut row = format!(
+            "| {} | {} | {:.1} | {} |",
+            um(s.clearance),
+            sig(s.delta_r * 1e6),
+            s.zone_half_angle_deg,
+            s.loaded_balls
+        );
+        for a in angles {
+            let q = s
+                .loads_at
+                .iter()
+                .find(|(x, _)| x == a)
+                .map_or(f64::NAN, |(_, q)| *q);
+            row.push_str(&format!(" {} |", sig(q)));
+        }
+        out.push(row);
+    }
+    out.join("\n")
+}
+
 fn trend_table_header(clearances: &[f64]) -> Vec<String> {
     vec![
         format!(
@@ -293,12 +361,12 @@ fn variant_findings(
                     .join(", ")
             };
             let mut text = format!(
-                "Variant **{}** ({}; {}), {} defect: {ok} of {total} harmonic series {}.",
+                "Variant **{}** ({}; {}), defect on the {}: {ok} of {total} harmonic series {}.",
                 v.name,
                 v.description,
                 settings,
                 d.label(),
-                trend_text(want)
+                trend_verb(want)
             );
             text.push('\n');
             text.push('\n');
@@ -321,7 +389,11 @@ fn line_cell(l: &Line) -> String {
 }
 
 /// Checks every claim.
-pub fn evaluate(config: &StudyConfig, cases: &[CaseAnalysis]) -> Vec<Claim> {
+pub fn evaluate(
+    config: &StudyConfig,
+    cases: &[CaseAnalysis],
+    statics: &[StaticLoads],
+) -> Vec<Claim> {
     let paper = Group::Paper;
     let outer0 = DefectCase::outer(0.0);
     let outer320 = DefectCase::outer(320.0);
@@ -637,6 +709,7 @@ pub fn evaluate(config: &StudyConfig, cases: &[CaseAnalysis]) -> Vec<Claim> {
         let (ok, total, lines) = harmonic_trends(cases, &paper, &outer0, Trend::Up);
         let mut evidence = trend_table_header(&config.clearances);
         evidence.extend(lines);
+        evidence.extend(envelope_rows(cases, &paper, &outer0));
         let disp: Vec<String> = widths_of(cases, &paper, &outer0)
             .iter()
             .map(|&w| {
@@ -669,7 +742,22 @@ pub fn evaluate(config: &StudyConfig, cases: &[CaseAnalysis]) -> Vec<Claim> {
             depends_on: if verdict == Verdict::Holds {
                 Vec::new()
             } else {
-                variant_findings(config, cases, &[outer0], Trend::Up)
+                let mut d = vec![format!(
+                    "The small defect's 1 x and 2 x BPFO share their frequencies with the \
+                     baseline's varying-compliance lines (Nb x FTF = BPFO), which themselves grow \
+                     with clearance ({} m/s² at 1 x): the two add with a phase that changes with \
+                     clearance, so these two series are not monotonic, as the paper itself notes \
+                     ('the magnitude of the BPFO of the small defect is greatly affected by the \
+                     loading frequency'). The envelope's BPFO line, which the varying compliance \
+                     barely enters, grows for both widths (rows marked 'not counted').",
+                    series(cases, &paper, &DefectCase::BASELINE, None)
+                        .iter()
+                        .map(|c| sig(c.loading[0].amplitude))
+                        .collect::<Vec<_>>()
+                        .join(" → ")
+                )];
+                d.extend(variant_findings(config, cases, &[outer0], Trend::Up));
+                d
             },
         });
     }
@@ -679,6 +767,7 @@ pub fn evaluate(config: &StudyConfig, cases: &[CaseAnalysis]) -> Vec<Claim> {
         let (ok, total, lines) = harmonic_trends(cases, &paper, &outer320, Trend::Down);
         let mut evidence = trend_table_header(&config.clearances);
         evidence.extend(lines);
+        evidence.extend(envelope_rows(cases, &paper, &outer320));
         let verdict = Verdict::from_count(ok, total);
         claims.push(Claim {
             id: "outer320-shrinks".into(),
@@ -694,12 +783,52 @@ pub fn evaluate(config: &StudyConfig, cases: &[CaseAnalysis]) -> Vec<Claim> {
             depends_on: if verdict == Verdict::Holds {
                 Vec::new()
             } else {
-                variant_findings(
+                let mut d = Vec::new();
+                if !statics.is_empty() {
+                    let q = |angle: f64| {
+                        statics
+                            .iter()
+                            .map(|s| {
+                                s.loads_at
+                                    .iter()
+                                    .find(|(a, _)| *a == angle)
+                                    .map_or("?".into(), |(_, q)| sig(*q))
+                            })
+                            .collect::<Vec<_>>()
+                            .join(" → ")
+                    };
+                    d.push(format!(
+                        "Why: in the quasi-static load distribution (below; the FMU's K, the \
+                         bearing carrying the whole load, one ball at 0°) the load zone narrows \
+                         from ±{}° as the clearance grows. The ball load at 320° (−40°, still \
+                         inside the zone at every clearance) falls, {} N, while at 0° it rises, \
+                         {} N. At 0° the harmonics follow the rising load; at 320° they do not \
+                         follow the falling load until the largest clearance, so the harmonics \
+                         are not simply proportional to the static load at the defect. Nearer the \
+                         edge of the zone the load falls faster (310°: {} N; 300°: {} N) and \
+                         the angle variant below shows how far the harmonics follow there. The \
+                         claim therefore depends on where the defect sits relative to the edge \
+                         of the load zone: `defect.angle`, together with the clearance and the \
+                         load that set the zone.\n\n{}",
+                        statics
+                            .iter()
+                            .map(|s| format!("{:.0}", s.zone_half_angle_deg))
+                            .collect::<Vec<_>>()
+                            .join(" → "),
+                        q(320.0),
+                        q(0.0),
+                        q(310.0),
+                        q(300.0),
+                        statics_table(statics, &statics::ANGLES_DEG)
+                    ));
+                }
+                d.extend(variant_findings(
                     config,
                     cases,
                     &[outer320, DefectCase::outer(300.0), DefectCase::outer(310.0)],
                     Trend::Down,
-                )
+                ));
+                d
             },
         });
     }
@@ -830,6 +959,7 @@ pub fn evaluate(config: &StudyConfig, cases: &[CaseAnalysis]) -> Vec<Claim> {
         let (ok, total, lines) = harmonic_trends(cases, &paper, &inner, Trend::Down);
         let mut evidence = trend_table_header(&config.clearances);
         evidence.extend(lines);
+        evidence.extend(envelope_rows(cases, &paper, &inner));
         let verdict = Verdict::from_count(ok, total);
         claims.push(Claim {
             id: "inner-shrinks".into(),
@@ -844,7 +974,34 @@ pub fn evaluate(config: &StudyConfig, cases: &[CaseAnalysis]) -> Vec<Claim> {
             depends_on: if verdict == Verdict::Holds {
                 Vec::new()
             } else {
-                variant_findings(config, cases, &[inner], Trend::Down)
+                let mut d = Vec::new();
+                if let (Some(a), Some(b)) = (statics.first(), statics.last()) {
+                    d.push(format!(
+                        "Why it differs between the widths: as the clearance grows, the load \
+                         zone the rotating defect passes through narrows (±{:.0}° at {} µm to \
+                         ±{:.0}° at {} µm) while the most loaded ball carries more ({} N to {} N; \
+                         static relative deflection {} to {} µm). The 0.6 mm defect (9.49 µm \
+                         deep, less than that deflection) only partly unloads a ball, and most \
+                         of its harmonics follow the narrowing zone; the 2.0 mm defect (105 µm \
+                         deep by eq. 19) unloads the ball completely, so each passage through \
+                         the zone releases the full, larger ball load and its harmonics grow. \
+                         The depth variant (the 2.0 mm width with the small defect's depth) \
+                         tests this: see its table. A 10 x stiffer housing does not reverse the \
+                         large defect's trend; with the shaft supported (`shaft.k` = 7.42e7) the \
+                         amplitudes do fall with clearance, but only because the support takes \
+                         over the load and the bearing falls silent at 30 and 60 µm.",
+                        a.zone_half_angle_deg,
+                        um(a.clearance),
+                        b.zone_half_angle_deg,
+                        um(b.clearance),
+                        sig(a.q_max),
+                        sig(b.q_max),
+                        sig(a.delta_r * 1e6),
+                        sig(b.delta_r * 1e6),
+                    ));
+                }
+                d.extend(variant_findings(config, cases, &[inner], Trend::Down));
+                d
             },
         });
     }

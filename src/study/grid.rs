@@ -340,7 +340,8 @@ pub struct RunRequest {
 }
 
 /// The outputs recorded by the spectrum runs.
-pub const SPECTRUM_OUTPUTS: [&str; 7] = [
+pub const SPECTRUM_OUTPUTS: [&str; 8] = [
+    "bearing.K_used",
     "housing.x",
     "housing.vx",
     "housing.ax",

@@ -23,6 +23,7 @@ pub mod plots;
 pub mod report;
 mod runner;
 pub mod signal;
+pub mod statics;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
@@ -39,6 +40,7 @@ pub use claims::{Claim, Verdict};
 pub use grid::{
     Case, DefectCase, DefectSite, Experiment, Group, Param, RunKind, RunRequest, Variant,
 };
+pub use statics::StaticLoads;
 
 /// What can go wrong in a study. [`StudyError::is_usage`] tells bad input from a failed run.
 #[derive(Debug, Error)]
@@ -334,6 +336,8 @@ pub struct StudyOutcome {
     pub config: StudyConfig,
     pub cases: Vec<CaseAnalysis>,
     pub sampling: Option<SamplingCheck>,
+    /// The quasi-static load distribution at each clearance (explains the trends).
+    pub statics: Vec<StaticLoads>,
     pub claims: Vec<Claim>,
     /// Figures and report written.
     pub files: Vec<PathBuf>,
@@ -677,7 +681,29 @@ pub fn run_study(config: &StudyConfig) -> Result<StudyOutcome, StudyError> {
         },
         None => None,
     };
-    let claims = claims::evaluate(config, &analyses);
+    // The quasi-static load distribution, with the FMU's K and the study's n and load.
+    let param = |name: &str| -> Option<f64> {
+        parse_start_values(&md, &config.set)
+            .ok()
+            .and_then(|m| m.get(name).copied())
+            .or_else(|| defaults.get(name).copied())
+            .map(Param::as_f64)
+    };
+    let k_used = analyses
+        .iter()
+        .find(|a| a.case.group == Group::Paper)
+        .and_then(|a| find(&a.case.id, RunKind::Spectrum))
+        .and_then(|d| d.column("bearing.K_used"))
+        .and_then(|c| c.last().copied());
+    let statics: Vec<StaticLoads> = match (k_used, param("bearing.n"), param("shaft.F_ext_x")) {
+        (Some(k), Some(n), Some(load)) if k > 0.0 && load > 0.0 => config
+            .clearances
+            .iter()
+            .map(|&pd| statics::static_loads(k, n, nb, pd, load, &statics::ANGLES_DEG))
+            .collect(),
+        _ => Vec::new(),
+    };
+    let claims = claims::evaluate(config, &analyses, &statics);
 
     let mut outcome = StudyOutcome {
         runs_total: resolved.len(),
@@ -688,6 +714,7 @@ pub fn run_study(config: &StudyConfig) -> Result<StudyOutcome, StudyError> {
         config: config.clone(),
         cases: analyses,
         sampling,
+        statics,
         claims,
         files: Vec::new(),
     };

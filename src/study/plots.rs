@@ -259,6 +259,12 @@ fn width_color(i: usize, n: usize) -> RGBColor {
     }
 }
 
+/// A paler shade of a colour (halfway to white).
+fn lighter(c: RGBColor) -> RGBColor {
+    let mix = |x: u8| ((u16::from(x) + 255) / 2) as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
 fn width_name(w: f64) -> String {
     format!(
         "{} mm defect",
@@ -586,12 +592,31 @@ fn harmonics_figure(
                 t.baseline.iter().map(|c| amp(*c, true)).collect(),
             ));
         }
+        let reference = (group != &Group::Paper).then(|| table(o, &Group::Paper, d));
         for (j, &w) in t.widths.iter().enumerate() {
-            series.push((
-                width_name(w),
-                width_color(j, t.widths.len()),
-                t.defect.iter().map(|row| amp(row[j], false)).collect(),
-            ));
+            let values: Vec<f64> = t.defect.iter().map(|row| amp(row[j], false)).collect();
+            // Widths this group does not run (a variant's subset) are left out.
+            if values.iter().all(|v| v.is_nan()) {
+                continue;
+            }
+            let color = width_color(j, t.widths.len());
+            // A variant's bars next to the same case with the FMU's defaults (lighter).
+            if let Some(r) = &reference {
+                let defaults: Vec<f64> = r.defect.iter().map(|row| amp(row[j], false)).collect();
+                if defaults.iter().any(|v| !v.is_nan()) {
+                    series.push((
+                        format!("{} (defaults)", width_name(w)),
+                        lighter(color),
+                        defaults,
+                    ));
+                }
+            }
+            let label = if reference.is_some() {
+                format!("{} (variant)", width_name(w))
+            } else {
+                width_name(w)
+            };
+            series.push((label, color, values));
         }
         bar_panel(
             area,
@@ -822,14 +847,13 @@ pub fn draw_all(o: &StudyOutcome, dir: &Path) -> Result<Vec<PathBuf>, StudyError
                     false,
                     &format!("variant_{}_{}_harmonics.png", v.name, d.key()),
                     &format!(
-                        "Variant \"{}\" ({}): fault harmonics vs clearance, defect on the {}",
+                        "Variant \"{}\": {}, defect on the {}",
                         v.name,
                         v.set
                             .iter()
                             .map(|(k, x)| format!("{k} = {x}"))
-                            .chain(v.set.is_empty().then(|| "defaults".to_owned()))
-                            .collect::<Vec<_>>()
-                            .join(", "),
+                            .next()
+                            .unwrap_or_else(|| "defect angle".to_owned()),
                         d.label()
                     ),
                 )?,

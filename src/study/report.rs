@@ -260,7 +260,7 @@ pub fn markdown(o: &StudyOutcome) -> String {
             let _ = writeln!(
                 s,
                 "| {} | {} | {} | {} | {} | {} |",
-                r.method,
+                r.method.replace('|', "\\|"),
                 sig(r.harmonics[0]),
                 sig(r.harmonics[1]),
                 sig(r.harmonics[2]),
@@ -391,6 +391,41 @@ pub fn markdown(o: &StudyOutcome) -> String {
             cell(2),
             cell(3)
         );
+    }
+
+    // Statics.
+    if !o.statics.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Quasi-static load distribution\n\n\
+             What the clearance does to the load zone (eqs. 1, 4, 12 with the FMU's \
+             `bearing.K_used`, the bearing carrying the whole radial load as it does with the \
+             default `shaft.k` = 0, one ball at 0°; `src/study/statics.rs`). Q is the load a \
+             ball carries at that angle.\n"
+        );
+        let mut head = "| Pd (µm) | δ_r (µm) | load zone ± (°) | balls loaded |".to_owned();
+        let mut rule = "|---|---|---|---|".to_owned();
+        if let Some(first) = o.statics.first() {
+            for (a, _) in &first.loads_at {
+                let _ = write!(head, " Q at {a}° (N) |");
+                rule.push_str("---|");
+            }
+        }
+        let _ = writeln!(s, "{head}\n{rule}");
+        for st in &o.statics {
+            let _ = write!(
+                s,
+                "| {} | {} | {:.1} | {} |",
+                um(st.clearance),
+                sig(st.delta_r * 1e6),
+                st.zone_half_angle_deg,
+                st.loaded_balls
+            );
+            for (_, q) in &st.loads_at {
+                let _ = write!(s, " {} |", sig(*q));
+            }
+            s.push('\n');
+        }
     }
 
     // Claims in detail.
