@@ -49,6 +49,13 @@ pub enum SimError {
     Solver(#[from] SolverError),
     #[error("solver.step = {0} is out of range: must be in [1e-8 s, 1e-3 s]")]
     Step(f64),
+    #[error("the solution diverged at t = {t} s: {what} = {value} is beyond {bound} (the model holds for displacements below 1 m and speeds below 1e4 m/s)")]
+    Diverged {
+        t: f64,
+        what: &'static str,
+        value: f64,
+        bound: f64,
+    },
     #[error("input {field} = {value} is not a finite number")]
     NonFiniteInput { field: &'static str, value: f64 },
 }
@@ -147,6 +154,7 @@ impl Simulator {
             }
             .into());
         }
+        check_plausible(&state, time)?;
         sim.settings = scenario.settings;
         sim.state = state;
         Ok(sim)
@@ -209,6 +217,7 @@ impl Simulator {
             inputs: &self.inputs,
         };
         let steps = advance(&Rk4, &system, &mut t, &mut y, t_end, self.settings.step)?;
+        check_plausible(&y, t)?;
         self.time = t;
         self.state = y;
         Ok(steps)
@@ -261,6 +270,35 @@ impl Simulator {
                 }
             });
     }
+}
+
+/// A state the model can stand for: finite (the solver checks), displacements below 1 m and
+/// velocities below 1e4 m/s. Beyond that the outputs (K delta^n, c v) could overflow even though
+/// the state itself is finite, and the physics has long stopped meaning anything.
+fn check_plausible(y: &State, t: f64) -> Result<(), SimError> {
+    const LIMITS: [(usize, &str, f64); 10] = [
+        (XS, "shaft.x", 1.0),
+        (YS, "shaft.y", 1.0),
+        (VXS, "shaft.vx", 1e4),
+        (VYS, "shaft.vy", 1e4),
+        (XH, "housing.x", 1.0),
+        (YH, "housing.y", 1.0),
+        (VXH, "housing.vx", 1e4),
+        (VYH, "housing.vy", 1e4),
+        (THETA_S, "shaft.angle", 1e15),
+        (THETA_C, "cage.angle", 1e15),
+    ];
+    for (i, what, bound) in LIMITS {
+        if !(y[i].abs() <= bound) {
+            return Err(SimError::Diverged {
+                t,
+                what,
+                value: y[i],
+                bound,
+            });
+        }
+    }
+    Ok(())
 }
 
 fn check_inputs(u: &Inputs) -> Result<(), SimError> {

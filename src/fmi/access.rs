@@ -40,8 +40,13 @@ pub enum AccessError {
     },
     #[error("{name} is a fixed parameter: it cannot be set after initialization")]
     FixedAfterInit { name: String },
-    #[error("{name} = {value} is not a finite number")]
-    NotFinite { name: String, value: f64 },
+    #[error("{name} = {value} is not a finite number (range [{min}, {max}])")]
+    NotFinite {
+        name: String,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
     #[error("{name} = {value} is out of range [{min}, {max}]")]
     OutOfRange {
         name: String,
@@ -49,7 +54,7 @@ pub enum AccessError {
         min: f64,
         max: f64,
     },
-    #[error("{name} = {value} is larger than N_MAX = {max}, the largest ball count this FMU was packaged for; package another with BEARING_N_MAX={value} (README, \"Packaging\")")]
+    #[error("{name} = {value} is out of range [1, {max}]: N_MAX = {max} is the largest ball count this FMU was packaged for; package another with BEARING_N_MAX={value} (README, \"Packaging\")")]
     TooManyBalls {
         name: String,
         value: i32,
@@ -62,7 +67,8 @@ pub enum AccessError {
         enumeration: &'static str,
         items: usize,
     },
-    #[error("{name}: {source}")]
+    /// The physics rejects the value; its message names the field, value and requirement.
+    #[error("{source}")]
     Invalid { name: String, source: ModelError },
     #[error("{name}: cannot parse \"{text}\" as {expected}")]
     Parse {
@@ -302,10 +308,16 @@ pub fn write(s: &mut Scenario, v: &Variable, value: Value) -> Result<(), AccessE
 }
 
 fn check_real(v: &Variable, x: f64) -> Result<(), AccessError> {
+    let (min, max) = (
+        v.min.unwrap_or(f64::NEG_INFINITY),
+        v.max.unwrap_or(f64::INFINITY),
+    );
     if !x.is_finite() {
         return Err(AccessError::NotFinite {
             name: v.name.to_string(),
             value: x,
+            min,
+            max,
         });
     }
     let (min, max) = (

@@ -48,7 +48,7 @@ pub enum FmiError {
     #[error("{func}: {reason}")]
     BadArgument { func: &'static str, reason: String },
     #[error("fmi2DoStep: step discarded: {0}; the FMU stays at its last valid time")]
-    Discarded(SolverError),
+    Discarded(SimError),
 }
 
 impl FmiError {
@@ -276,6 +276,9 @@ impl Instance {
             });
         }
         let end = t + h;
+        if !end.is_finite() {
+            return Err(FmiError::StepSize(h));
+        }
         if let Some(stop) = self.stop_time {
             if end > stop + time_tolerance(stop) {
                 return Err(FmiError::PastStopTime { end, stop });
@@ -285,7 +288,9 @@ impl Instance {
         sim.set_time(t);
         match sim.advance_to(end) {
             Ok(_) => Ok(()),
-            Err(SimError::Solver(e)) => {
+            Err(
+                e @ (SimError::Solver(SolverError::NonFinite { .. }) | SimError::Diverged { .. }),
+            ) => {
                 sim.set_time(before);
                 self.state = ModelState::StepFailed;
                 self.model_terminated = true;

@@ -67,6 +67,12 @@ impl HostLogger {
         self.emit(super::bindings::fmi2Fatal, LOG_STATUS_ERROR, message);
     }
 
+    /// A discarded step: reported whatever the debug-logging settings, like an error, because a
+    /// host that sees `fmi2Discard` needs the reason.
+    pub fn discard(&self, message: &str) {
+        self.send(super::bindings::fmi2Discard, LOG_STATUS_WARNING, message);
+    }
+
     pub fn warning(&self, message: &str) {
         self.emit(super::bindings::fmi2Warning, LOG_STATUS_WARNING, message);
     }
@@ -80,9 +86,12 @@ impl HostLogger {
     }
 
     fn emit(&self, status: fmi2Status, category: &'static str, message: &str) {
-        if !self.wants(category) {
-            return;
+        if self.wants(category) {
+            self.send(status, category, message);
         }
+    }
+
+    fn send(&self, status: fmi2Status, category: &'static str, message: &str) {
         let Some(logger) = self.logger else { return };
         let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
         let category = CString::new(category).unwrap_or_default();

@@ -36,7 +36,7 @@ where
     match outcome {
         Ok(Ok(status)) => status,
         Ok(Err(e)) if e.is_discard() => {
-            inst.logger.warning(&e.to_string());
+            inst.logger.discard(&e.to_string());
             fmi2Discard
         }
         Ok(Err(e)) => {

@@ -36,6 +36,8 @@ pub enum SolverError {
     InvalidStep { h: f64 },
     #[error("cannot integrate from t = {from} s back to t = {to} s")]
     Backwards { from: f64, to: f64 },
+    #[error("t = {t} s is too large for a step of {h} s: t + h rounds back to t")]
+    NoProgress { t: f64, h: f64 },
 }
 
 /// A step shorter than this fraction of `h_max` is merged into the previous one, so rounding in
@@ -55,7 +57,7 @@ pub fn advance<const N: usize, S: OdeSystem<N>, I: Integrator<N>>(
     if !(h_max.is_finite() && h_max > 0.0) {
         return Err(SolverError::InvalidStep { h: h_max });
     }
-    if t_end.is_nan() || t_end < *t {
+    if !t_end.is_finite() || t_end < *t {
         return Err(SolverError::Backwards {
             from: *t,
             to: t_end,
@@ -74,8 +76,13 @@ pub fn advance<const N: usize, S: OdeSystem<N>, I: Integrator<N>>(
                 value: next[index],
             });
         }
+        let t_next = if last { t_end } else { *t + h };
+        if t_next <= *t {
+            // At large t a step can vanish in rounding; stop instead of looping forever.
+            return Err(SolverError::NoProgress { t: *t, h });
+        }
         *y = next;
-        *t = if last { t_end } else { *t + h };
+        *t = t_next;
         steps += 1;
     }
     Ok(steps)
