@@ -232,8 +232,9 @@ pub fn markdown(o: &StudyOutcome) -> String {
          spectrum within ±20 Hz and its peak is within one bin of the expected frequency \
          (values marked * in the tables are not present by that rule).\n\
          - Envelope spectrum: the acceleration (from the velocity, in the frequency domain) \
-         band-passed to {}-{} Hz (where the impacts excite the housing most; the bearing-housing \
-         resonances lie there), Hilbert envelope |a + i H[a]|, then its Hann amplitude spectrum.",
+         band-passed to {}-{} Hz (the band that carries most of the defect cases' acceleration \
+         in these runs, measured by band energy when the study was set up), Hilbert envelope \
+         |a + i H[a]|, then its Hann amplitude spectrum.",
         c.envelope_band.0, c.envelope_band.1
     );
     if let Some(f) = f {
