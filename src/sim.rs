@@ -289,7 +289,7 @@ fn check_plausible(y: &State, t: f64) -> Result<(), SimError> {
         (THETA_C, "cage.angle", 1e15),
     ];
     for (i, what, bound) in LIMITS {
-        if !(y[i].abs() <= bound) {
+        if y[i].is_nan() || y[i].abs() > bound {
             return Err(SimError::Diverged {
                 t,
                 what,
