@@ -8,84 +8,12 @@
 //! with `nm -D --defined-only` (binutils).
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-const LIBRARY: &str = "libbearing_fmu.so";
+mod support;
 
-/// The 34 functions every FMI 2.0 Co-Simulation FMU exports.
-const FMI2_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
-
-/// `target/<profile>` of this test binary (`target/<profile>/deps/<test>-<hash>`).
-fn profile_dir() -> PathBuf {
-    let exe = std::env::current_exe().expect("the test binary's path");
-    let deps = exe
-        .parent()
-        .expect("the test binary is in target/<profile>/deps");
-    deps.parent().expect("target/<profile>").to_path_buf()
-}
-
-/// The cdylib of this build, built with `cargo build --lib` if it is missing.
-fn cdylib() -> PathBuf {
-    let profile = profile_dir();
-    let candidates = [profile.join("deps").join(LIBRARY), profile.join(LIBRARY)];
-    if let Some(found) = candidates.iter().find(|p| p.is_file()) {
-        return found.clone();
-    }
-    let release = profile.file_name().is_some_and(|n| n == "release");
-    let mut cargo = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
-    cargo
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["build", "--lib"]);
-    if release {
-        cargo.arg("--release");
-    }
-    if let Some(target) = profile.parent() {
-        cargo.env("CARGO_TARGET_DIR", target);
-    }
-    let status = cargo.status().expect("run cargo build --lib");
-    assert!(status.success(), "cargo build --lib failed");
-    candidates
-        .iter()
-        .find(|p| p.is_file())
-        .unwrap_or_else(|| panic!("{LIBRARY} not found after cargo build --lib: {candidates:?}"))
-        .clone()
-}
+use support::{cdylib, FMI2_FUNCTIONS};
 
 /// The defined dynamic symbols of `lib` as (type letter, name).
 fn dynamic_symbols(lib: &Path) -> Vec<(char, String)> {
