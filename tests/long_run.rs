@@ -281,14 +281,17 @@ fn a_solution_that_becomes_non_finite_is_discarded_with_a_logged_reason() {
         "the failing step returned {status}:\n{}",
         show(&log)
     );
-    // The reason is logged.
+    // The reason is logged, with the status fmi2Discard (whatever the debug-logging settings).
     let reason = log
         .iter()
-        .find(|r| r.status == Status::Warning && r.message.contains("fmi2DoStep"))
+        .find(|r| r.status == Status::Discard && r.message.contains("fmi2DoStep"))
         .unwrap_or_else(|| panic!("no logged reason for the discarded step:\n{}", show(&log)));
     assert!(
-        reason.message.contains("non-finite") && reason.message.contains("discarded"),
-        "the logged reason does not say that the solution became non-finite: {}",
+        // The blow-up is caught either as a non-finite state or, earlier, as a state beyond the
+        // model's range (|x| > 1 m, |v| > 1e4 m/s).
+        (reason.message.contains("non-finite") || reason.message.contains("diverged"))
+            && reason.message.contains("discarded"),
+        "the logged reason does not say that the solution blew up: {}",
         reason.message
     );
     // The outputs are those of the last valid point, unchanged and finite (not NaN).
