@@ -1,11 +1,17 @@
-//! Integrators. One file per method behind the shared [`Integrator`] trait; the driver
-//! [`advance`] takes fixed steps and shortens the last one so that it never passes the requested
-//! time (a communication point in the FMU).
+//! Integrators. One file per method behind the shared [`Integrator`] trait: [`Rk4`] (the paper's
+//! fixed step) and [`Dopri5`] (an embedded 5(4) pair). The driver [`advance`] takes fixed steps
+//! and shortens the last one so that it never passes the requested time; [`events`] drives
+//! Dopri5 with error control, stepping exactly onto switches and crossings.
 
 #![forbid(unsafe_code)]
 
+pub mod dopri5;
+pub mod events;
+pub mod hermite;
 pub mod rk4;
 
+pub use dopri5::Dopri5;
+pub use events::{advance_events, EventLimits, EventPoint, EventStats, EventSystem, StepEnds};
 pub use rk4::Rk4;
 
 use nalgebra::SVector;
@@ -38,6 +44,10 @@ pub enum SolverError {
     Backwards { from: f64, to: f64 },
     #[error("t = {t} s is too large for a step of {h} s: t + h rounds back to t")]
     NoProgress { t: f64, h: f64 },
+    #[error(
+        "the error-controlled step fell below {h} s at t = {t} s without meeting the tolerance"
+    )]
+    StepTooSmall { t: f64, h: f64 },
 }
 
 /// A step shorter than this fraction of `h_max` is merged into the previous one, so rounding in
