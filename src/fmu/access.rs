@@ -15,7 +15,7 @@ pub use fmi::Value;
 use super::variables::{Causality, DisplayUnitDef, Quantity, VarType, Variable, N_MAX, UNITS};
 use super::BearingFmu;
 use crate::model::{Coupling, DefectKind};
-use crate::sim::{ForceIntegrals, Outputs, Scenario, Simulator};
+use crate::sim::{ForceIntegrals, Outputs, Scenario, Simulator, SolverMethod};
 
 /// Generates the accessors of the Real parameters and inputs: one list of (quantity, field path).
 macro_rules! real_fields {
@@ -58,6 +58,7 @@ real_fields! {
     DefectDepth => [params.defect.depth]
     CagePhase => [params.cage_phase]
     SolverStep => [settings.step]
+    SolverTolerance => [settings.tolerance]
     ShaftSpeed => [inputs.speed]
     ShaftXIn => [inputs.shaft_motion.x]
     ShaftYIn => [inputs.shaft_motion.y]
@@ -100,6 +101,10 @@ pub fn read_settable(s: &Scenario, v: &Variable) -> Option<Value> {
         Quantity::ShaftCoupling => Value::Integer(coupling_value(s.params.shaft_coupling)),
         Quantity::HousingCoupling => Value::Integer(coupling_value(s.params.housing_coupling)),
         Quantity::InitEquilibrium => Value::Boolean(s.settings.init_equilibrium),
+        Quantity::SolverMethod => Value::Integer(match s.settings.method {
+            SolverMethod::Rk4 => 1,
+            SolverMethod::Dopri5 => 2,
+        }),
         _ => return None,
     })
 }
@@ -226,6 +231,9 @@ pub(super) fn write_field(next: &mut Scenario, v: &Variable, value: &Value) -> R
                 }
                 Quantity::HousingCoupling => {
                     next.params.housing_coupling = [Coupling::Integrated, Coupling::Prescribed][i]
+                }
+                Quantity::SolverMethod => {
+                    next.settings.method = [SolverMethod::Rk4, SolverMethod::Dopri5][i]
                 }
                 _ => unreachable!("choice row without field: {}", v.name),
             }

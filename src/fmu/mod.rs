@@ -40,11 +40,12 @@ pub const LIB_NAME: &str = "bearing_fmu";
 /// The marker of this FMU's serialized states.
 const STATE_MAGIC: [u8; 8] = *b"BRGFMUST";
 
-/// The version of the FMU-state format: 3 added the pending input derivatives and the force
+/// The version of the FMU-state format: 4 added the solver's own trajectory point (the
+/// communication points no longer restart it), 3 added the pending input derivatives and the force
 /// integrals of the last interval (the impulse outputs), 2 the last interval of the mean
 /// accelerations; a buffer of an older (or any other) version is refused with both versions in
 /// the message.
-pub const STATE_VERSION: u32 = 3;
+pub const STATE_VERSION: u32 = 4;
 
 /// The log categories of the FMU, in the order they are declared.
 pub static LOG_CATEGORIES: [LogCategory; 4] = [

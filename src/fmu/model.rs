@@ -12,7 +12,8 @@ use super::variables::{Quantity, Variable};
 use crate::model::dynamics::{State, N_STATES, VXH, VXS, VYH, VYS};
 use crate::model::Coupling;
 use crate::sim::{
-    Event, ForceIntegrals, Implausible, PathTerms, Scenario, SimError, Simulator, StepStart,
+    Event, ForceIntegrals, Implausible, PathTerms, Scenario, SimError, Simulator, SolverMethod,
+    SolverPoint, StepStart, TOLERANCE_RANGE,
 };
 use crate::solver::SolverError;
 
@@ -214,9 +215,33 @@ impl FmuModel for BearingFmu {
         experiment: &Experiment,
         log: &HostLogger,
     ) -> Result<(), String> {
-        let sim = Simulator::new(&self.scenario, experiment.start).map_err(|e| e.to_string())?;
+        let mut scenario = self.scenario;
+        if let Some(tolerance) = experiment.tolerance {
+            // The host's tolerance replaces solver.tolerance (it is the host's to choose).
+            if !(TOLERANCE_RANGE.0..=TOLERANCE_RANGE.1).contains(&tolerance) {
+                return Err(format!(
+                    "the tolerance {tolerance} given to fmi2SetupExperiment is out of range: the \
+                     dopri5 solver accepts relative tolerances in [{:e}, {:e}]",
+                    TOLERANCE_RANGE.0, TOLERANCE_RANGE.1
+                ));
+            }
+            scenario.settings.tolerance = tolerance;
+        }
+        let sim = Simulator::new(&scenario, experiment.start).map_err(|e| e.to_string())?;
+        let solver = match scenario.settings.method {
+            SolverMethod::Rk4 => format!("rk4 at {} s", scenario.settings.step),
+            SolverMethod::Dopri5 => format!(
+                "dopri5 at tolerance {}{}",
+                scenario.settings.tolerance,
+                if experiment.tolerance.is_some() {
+                    " (fmi2SetupExperiment's)"
+                } else {
+                    ""
+                }
+            ),
+        };
         log.event(&format!(
-            "initialized: K = {:.6e} N/m^{}, defect depth = {:.6e} m, t = {}",
+            "initialized: K = {:.6e} N/m^{}, defect depth = {:.6e} m, t = {}, solver {solver}",
             sim.model().k,
             self.scenario.params.exponent,
             sim.model().defect.depth,
@@ -316,7 +341,10 @@ impl FmuModel for BearingFmu {
     /// simulator is running, its time f64, the N_STATES states f64, the length f64 of the last
     /// interval advanced (0 before the first), the 4 velocities at its start f64 (the mean
     /// accelerations are computed from them) and the ball force's impulse (x, y) and first
-    /// moment (x, y) over that interval f64. Format version 3 added the input derivatives and
+    /// moment (x, y) over that interval f64; then the solver's trajectory: restart flag u8,
+    /// time f64, N_STATES states f64, RK4 grid origin f64 and index u64, zone mask u64, proposed
+    /// step f64, error memory f64, carried integrals 4 x f64. Format version 4 added the
+    /// trajectory; 3 added the input derivatives and
     /// the force integrals; version 2 added the last interval (version 1 had no
     /// mean-acceleration outputs).
     fn encode(s: &BearingSnapshot, p: &mut Vec<u8>) {
@@ -334,6 +362,21 @@ impl FmuModel for BearingFmu {
             }
             let fi = sim.force_integrals();
             for x in fi.impulse.into_iter().chain(fi.moment) {
+                p.extend_from_slice(&x.to_le_bytes());
+            }
+            let (point, restart) = sim.solver_point();
+            p.push(u8::from(restart));
+            p.extend_from_slice(&point.time.to_le_bytes());
+            for x in point.state.iter() {
+                p.extend_from_slice(&x.to_le_bytes());
+            }
+            p.extend_from_slice(&point.origin.to_le_bytes());
+            p.extend_from_slice(&point.index.to_le_bytes());
+            p.extend_from_slice(&point.zones.to_le_bytes());
+            for x in [point.proposed_step, point.last_error]
+                .into_iter()
+                .chain(point.carry)
+            {
                 p.extend_from_slice(&x.to_le_bytes());
             }
         }
@@ -384,6 +427,40 @@ impl FmuModel for BearingFmu {
             },
             [PathTerms::default(); 2],
         );
+        let restart = match r.u8()? {
+            0 => false,
+            1 => true,
+            other => return Err(bad(format!("restart flag {other}"))),
+        };
+        let time = r.f64()?;
+        let mut state = State::zeros();
+        for k in 0..N_STATES {
+            state[k] = r.f64()?;
+        }
+        let origin = r.f64()?;
+        let index = r.u64()?;
+        let zones = r.u64()?;
+        let (proposed_step, last_error) = (r.f64()?, r.f64()?);
+        let mut carry = [0.0; 4];
+        for x in &mut carry {
+            *x = r.f64()?;
+        }
+        if scenario.params.geometry.n_balls < 64 && zones >> scenario.params.geometry.n_balls != 0
+        {
+            return Err(bad(format!("zone mask {zones:#x} names balls beyond bearing.Nb")));
+        }
+        let point = SolverPoint {
+            time,
+            state,
+            origin,
+            index,
+            zones,
+            proposed_step,
+            last_error,
+            carry,
+        };
+        sim.set_solver_point(point, restart)
+            .map_err(|e| bad(e.to_string()))?;
         Ok(BearingSnapshot {
             sim: Some(sim),
             derivatives,

@@ -36,7 +36,7 @@ const POSITION_RANGE: (f64, f64) = (-0.01, 0.01);
 const VELOCITY_RANGE: (f64, f64) = (-100.0, 100.0);
 
 /// All the choice types the variables use, in `TypeDefinitions` order.
-pub static CHOICE_TYPES: &[&Choices] = &[&DEFECT_KIND, &BODY_COUPLING];
+pub static CHOICE_TYPES: &[&Choices] = &[&DEFECT_KIND, &BODY_COUPLING, &SOLVER_METHOD];
 
 pub static DEFECT_KIND: Choices = Choices {
     name: "DefectKind",
@@ -50,6 +50,21 @@ pub static DEFECT_KIND: Choices = Choices {
         (
             "inner",
             "Defect on the rotating inner race, at angle defect.angle from the shaft's zero mark",
+        ),
+    ],
+};
+
+pub static SOLVER_METHOD: Choices = Choices {
+    name: "SolverMethod",
+    description: "The integration method",
+    items: &[
+        (
+            "rk4",
+            "Classical RK4 at the fixed step solver.step (the paper's method, 6 us)",
+        ),
+        (
+            "dopri5",
+            "Dormand-Prince 5(4) with error control at solver.tolerance (or the tolerance of fmi2SetupExperiment), stepping exactly onto every defect-zone edge and contact onset and loss",
         ),
     ],
 };
@@ -97,7 +112,9 @@ pub enum Quantity {
     DefectAngle,
     DefectDepth,
     CagePhase,
+    SolverMethod,
     SolverStep,
+    SolverTolerance,
     InitEquilibrium,
     ShaftCoupling,
     HousingCoupling,
@@ -473,7 +490,15 @@ pub(super) fn build_table() -> VariableTable<Quantity> {
         Some(2.0 * std::f64::consts::PI),
         "Initial angle phi_0 of ball 1 from +X (eq. 5)",
     );
-    t.param(Q::SolverStep, "solver.step", 6e-6, "s", Some(1e-8), Some(1e-3), "Internal fixed integration step of the RK4 solver (paper: 6 us); the last step before a communication point is shortened");
+    t.choice_param(
+        Q::SolverMethod,
+        "solver.method",
+        &SOLVER_METHOD,
+        1,
+        "Integration method: rk4 (fixed step) or dopri5 (error-controlled, event-located). Either way the solver keeps its own step sequence across communication points, so the result does not depend on the host's step",
+    );
+    t.param(Q::SolverStep, "solver.step", 6e-6, "s", Some(1e-8), Some(1e-3), "RK4's fixed step (paper: 6 us), on a grid from the start time that communication points do not move");
+    t.param(Q::SolverTolerance, "solver.tolerance", 1e-6, "", Some(1e-13), Some(1e-2), "Relative tolerance of the dopri5 method; the tolerance of fmi2SetupExperiment replaces it when the host defines one");
     t.bool_param(Q::InitEquilibrium, "init.equilibrium", false, "false: start at rest at zero displacement (the paper); true: start at rest in static equilibrium under the initial loads");
     t.choice_param(
         Q::ShaftCoupling,

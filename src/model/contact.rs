@@ -39,10 +39,27 @@ impl BearingModel {
         dy: f64,
         cage_angle: f64,
         shaft_angle: f64,
+        each: F,
+    ) -> ContactForce {
+        self.contact_in_zones(dx, dy, cage_angle, shaft_angle, None, each)
+    }
+
+    /// [`Self::contact_with`] with the defect-zone membership either tested from the angles
+    /// (`zones = None`) or given (`Some(mask)`, bit i = ball i inside): an event-located
+    /// solver holds the membership fixed between the instants it has located, so that no
+    /// stage samples the jump on the wrong side of an edge.
+    #[inline(always)]
+    pub fn contact_in_zones<F: FnMut(&BallContact)>(
+        &self,
+        dx: f64,
+        dy: f64,
+        cage_angle: f64,
+        shaft_angle: f64,
+        zones: Option<u64>,
         mut each: F,
     ) -> ContactForce {
         let (sb, cb) = cage_angle.sin_cos();
-        let has_defect = self.has_defect();
+        let has_defect = self.has_defect() && zones.is_none();
         // Zone test (eqs. 20-21) without a wrap per ball: the cage's angle from the defect
         // centre is wrapped once, each ball adds its (wrapped) offset, and one correction brings
         // the sum back to (-pi, pi].
@@ -56,14 +73,19 @@ impl BearingModel {
             // eq. (5): phi_i = theta_c + 2 pi (i-1)/Nb + phi_0
             let cos = cb * off.cos - sb * off.sin;
             let sin = sb * off.cos + cb * off.sin;
-            let in_defect = has_defect && {
-                let mut a = from_centre + off.wrapped;
-                if a > PI {
-                    a -= TAU;
-                } else if a <= -PI {
-                    a += TAU;
+            let in_defect = match zones {
+                Some(mask) => mask >> index & 1 == 1,
+                None => {
+                    has_defect && {
+                        let mut a = from_centre + off.wrapped;
+                        if a > PI {
+                            a -= TAU;
+                        } else if a <= -PI {
+                            a += TAU;
+                        }
+                        a.abs() <= self.defect.half_angle
+                    }
                 }
-                a.abs() <= self.defect.half_angle
             };
             // eq. (11)
             let mut deflection = dx * cos + dy * sin - self.half_clearance;

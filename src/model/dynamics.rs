@@ -87,7 +87,26 @@ impl BearingModel {
     /// dy/dt and the force of the balls on the housing it was computed with (eqs. 12-13).
     #[inline]
     pub fn derivatives_and_force(&self, y: &State, u: &Inputs) -> (State, ContactForce) {
-        let f = self.contact_force_at(y);
+        self.derivatives_in_zones(y, u, None)
+    }
+
+    /// [`Self::derivatives_and_force`] with the defect-zone membership given (`Some(mask)`)
+    /// or tested from the angles (`None`): see [`BearingModel::contact_in_zones`].
+    #[inline]
+    pub fn derivatives_in_zones(
+        &self,
+        y: &State,
+        u: &Inputs,
+        zones: Option<u64>,
+    ) -> (State, ContactForce) {
+        let f = self.contact_in_zones(
+            y[XS] - y[XH],
+            y[YS] - y[YH],
+            y[THETA_C],
+            y[THETA_S],
+            zones,
+            |_| {},
+        );
         let p = &self.params;
         let mut d = State::zeros();
         d[XS] = y[VXS];

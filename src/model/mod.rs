@@ -36,6 +36,7 @@ pub mod hertz;
 pub mod kinematics;
 pub mod limits;
 pub mod params;
+pub mod zones;
 
 pub use bearing::BearingModel;
 pub use catalogue::{CatalogueBearing, UnknownBearing};

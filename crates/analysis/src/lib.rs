@@ -4,7 +4,9 @@
 #![forbid(unsafe_code)]
 
 pub mod envelope;
+pub mod line;
 pub mod spectrum;
 
 pub use envelope::{envelope, envelope_spectrum};
+pub use line::{line_amplitude, line_at};
 pub use spectrum::{amplitude_spectrum, Spectrum};

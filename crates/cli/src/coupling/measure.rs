@@ -1,34 +1,8 @@
 //! What a run is judged by: BPFO harmonics of the housing acceleration and the static force.
 
-use std::f64::consts::PI;
-
 use super::system::Run;
 
-/// The acceleration amplitude 2 pi f |V(f)| of the velocity samples `v` at times `t` (from
-/// `settle` on), by a Hann-windowed discrete-time Fourier transform at exactly `f` (no bin
-/// rounding: the error of a scheme is not confused with leakage), amplitude-correct for a sine.
-pub fn line_amplitude(t: &[f64], v: &[f64], f: f64, settle: f64) -> f64 {
-    let pts: Vec<(f64, f64)> = t
-        .iter()
-        .zip(v)
-        .filter(|(t, _)| **t >= settle)
-        .map(|(a, b)| (*a, *b))
-        .collect();
-    let n = pts.len();
-    if n < 2 {
-        return f64::NAN;
-    }
-    let mean = pts.iter().map(|p| p.1).sum::<f64>() / n as f64;
-    let (mut re, mut im, mut wsum) = (0.0, 0.0, 0.0);
-    for (i, (t, x)) in pts.iter().enumerate() {
-        let w = 0.5 - 0.5 * (2.0 * PI * i as f64 / (n - 1) as f64).cos();
-        let ph = -2.0 * PI * f * t;
-        re += w * (x - mean) * ph.cos();
-        im += w * (x - mean) * ph.sin();
-        wsum += w;
-    }
-    2.0 * PI * f * 2.0 * re.hypot(im) / wsum
-}
+pub use analysis::line_amplitude;
 
 /// The measures of one run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,6 +52,7 @@ impl Measures {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     #[test]
     fn the_line_of_a_sine_is_its_acceleration_amplitude() {

@@ -3,22 +3,40 @@
 
 #![forbid(unsafe_code)]
 
-use crate::model::dynamics::{
-    State, N_STATES, THETA_C, THETA_S, VXH, VXS, VYH, VYS, XH, XS, YH, YS,
-};
+mod system;
+mod trajectory;
+
+pub use system::PathTerms;
+pub use trajectory::{SolverPoint, DOPRI5_MAX_STEP};
+
+use crate::model::dynamics::{State, THETA_C, THETA_S, VXH, VXS, VYH, VYS, XH, XS, YH, YS};
+use system::{model_part, HeldInputs, Path, Solved, JX, MX};
 use crate::model::limits::{ContactLimits, STATIC_CAPACITY_PRESSURE};
 use crate::model::{
     BearingModel, BearingParams, Coupling, DefectFrequencies, EquilibriumError, Inputs, ModelError,
 };
-use crate::solver::{advance_with, OdeSystem, Rk4, SolverError};
-use nalgebra::SVector;
+use crate::solver::SolverError;
 use thiserror::Error;
+
+/// The integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolverMethod {
+    /// Classical RK4 at the fixed step [`SimSettings::step`] (the paper's method at 6 us).
+    #[default]
+    Rk4,
+    /// Dormand-Prince 5(4) with error control at [`SimSettings::tolerance`], stepping exactly
+    /// onto every ball's defect-zone edges and contact onsets and losses.
+    Dopri5,
+}
 
 /// Solver and start-up settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimSettings {
-    /// Internal RK4 step, s (the paper: 6 us).
+    pub method: SolverMethod,
+    /// RK4's fixed step, s (the paper: 6 us).
     pub step: f64,
+    /// The event-located solver's relative tolerance.
+    pub tolerance: f64,
     /// Start at rest in static equilibrium under the initial loads (else at zero, the paper's).
     pub init_equilibrium: bool,
 }
@@ -26,11 +44,16 @@ pub struct SimSettings {
 impl Default for SimSettings {
     fn default() -> Self {
         Self {
+            method: SolverMethod::default(),
             step: 6e-6,
+            tolerance: 1e-6,
             init_equilibrium: false,
         }
     }
 }
+
+/// The range of [`SimSettings::tolerance`].
+pub const TOLERANCE_RANGE: (f64, f64) = (1e-13, 1e-2);
 
 /// Everything a run is defined by: parameters, settings and the inputs' current values.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -50,6 +73,10 @@ pub enum SimError {
     Solver(#[from] SolverError),
     #[error("solver.step = {0} is out of range: must be in [1e-8 s, 1e-3 s]")]
     Step(f64),
+    #[error("solver.tolerance = {0} is out of range: must be in [1e-13, 1e-2]")]
+    Tolerance(f64),
+    #[error("solver state: {0}")]
+    SolverPoint(String),
     #[error("the solution diverged at t = {t} s: {what} = {value} is beyond {bound} (the model holds for displacements below 1 m and speeds below 1e4 m/s)")]
     Diverged {
         t: f64,
@@ -178,26 +205,6 @@ pub struct Outputs {
     pub frequencies: DefectFrequencies,
 }
 
-/// The states the solver integrates: the model's [`N_STATES`], then the integrals of the ball
-/// force over the current interval, J = int F dt (x, y) and M = int F (t - t_k) dt (x, y), which
-/// a co-simulation master needs to hand the force to a rotor model to higher order than a held
-/// value. They start at 0 at each interval and cost four additions per evaluation.
-const N_SOLVED: usize = N_STATES + 4;
-const JX: usize = N_STATES;
-const MX: usize = N_STATES + 2;
-type Solved = SVector<f64, N_SOLVED>;
-
-/// The higher-order terms of a prescribed body's path over the next interval: its acceleration
-/// and jerk at the interval's start, per axis, from the host's input derivatives. With them the
-/// body moves as x(tau) = x_in + vx_in tau + a tau^2/2 + j tau^3/6 (a cubic: the Hermite
-/// interpolation between two rotor states is one); without them linearly, as before. They
-/// apply to one interval and are cleared after it.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct PathTerms {
-    pub accel: [f64; 2],
-    pub jerk: [f64; 2],
-}
-
 /// The ball force over the last interval advanced, integrated: what the host reads as the
 /// impulse outputs.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -210,72 +217,6 @@ pub struct ForceIntegrals {
     pub moment: [f64; 2],
 }
 
-/// A prescribed body's path over an interval: its state at the start and the higher terms.
-#[derive(Debug, Clone, Copy)]
-struct Path {
-    /// Indices of x, y, vx, vy in the state.
-    at: [usize; 4],
-    start: [f64; 4],
-    terms: PathTerms,
-}
-
-impl Path {
-    /// Position, velocity and acceleration of axis `k` at `tau` after the start.
-    #[inline(always)]
-    fn eval(&self, k: usize, tau: f64) -> (f64, f64, f64) {
-        let (x, v) = (self.start[k], self.start[k + 2]);
-        let (a, j) = (self.terms.accel[k], self.terms.jerk[k]);
-        (
-            x + tau * (v + tau * (0.5 * a + tau * j / 6.0)),
-            v + tau * (a + 0.5 * j * tau),
-            a + j * tau,
-        )
-    }
-}
-
-/// The model as an ODE system under held inputs over one interval from `t0`.
-struct HeldInputs<'a> {
-    model: &'a BearingModel,
-    inputs: &'a Inputs,
-    t0: f64,
-    /// Prescribed bodies (shaft, housing) and their paths.
-    paths: [Option<Path>; 2],
-}
-
-impl OdeSystem<N_SOLVED> for HeldInputs<'_> {
-    #[inline(always)]
-    fn rhs(&self, t: f64, y: &Solved) -> Solved {
-        let tau = t - self.t0;
-        let mut m: State = y.fixed_rows::<N_STATES>(0).into_owned();
-        // A prescribed body is where its path says at every stage, exactly.
-        for p in self.paths.iter().flatten() {
-            for k in 0..2 {
-                let (x, v, _) = p.eval(k, tau);
-                m[p.at[k]] = x;
-                m[p.at[k + 2]] = v;
-            }
-        }
-        let (d, f) = self.model.derivatives_and_force(&m, self.inputs);
-        let mut out = Solved::zeros();
-        out.fixed_rows_mut::<N_STATES>(0).copy_from(&d);
-        for p in self.paths.iter().flatten() {
-            for k in 0..2 {
-                let (_, v, a) = p.eval(k, tau);
-                out[p.at[k]] = v;
-                out[p.at[k + 2]] = a;
-            }
-        }
-        out[JX] = f.fx;
-        out[JX + 1] = f.fy;
-        out[MX] = f.fx * tau;
-        out[MX + 1] = f.fy * tau;
-        out
-    }
-}
-
-fn model_part(y: &Solved) -> State {
-    y.fixed_rows::<N_STATES>(0).into_owned()
-}
 
 /// A running simulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -292,6 +233,10 @@ pub struct Simulator {
     path_terms: [PathTerms; 2],
     /// The force integrals of the last interval.
     integrals: ForceIntegrals,
+    /// The solver's own trajectory, at or before `time` ([`trajectory`]).
+    point: SolverPoint,
+    /// The inputs changed at `time`: the next interval restarts the trajectory there.
+    restart: bool,
 }
 
 impl Simulator {
@@ -300,6 +245,9 @@ impl Simulator {
         let s = &scenario.settings;
         if !(s.step.is_finite() && (1e-8..=1e-3).contains(&s.step)) {
             return Err(SimError::Step(s.step));
+        }
+        if !(s.tolerance >= TOLERANCE_RANGE.0 && s.tolerance <= TOLERANCE_RANGE.1) {
+            return Err(SimError::Tolerance(s.tolerance));
         }
         check_inputs(&scenario.inputs)?;
         let model = BearingModel::new(scenario.params)?;
@@ -316,7 +264,6 @@ impl Simulator {
         let offset_limit =
             model.limits.plausible_deflection + 0.5 * model.params.geometry.clearance;
         Ok(Self {
-            model,
             settings: *s,
             inputs: scenario.inputs,
             time: start_time,
@@ -325,6 +272,14 @@ impl Simulator {
             implausible_offset_sq: offset_limit * offset_limit,
             path_terms: [PathTerms::default(); 2],
             integrals: ForceIntegrals::default(),
+            point: SolverPoint::restart(
+                start_time,
+                state,
+                model.zone_mask(state[THETA_C], state[THETA_S]),
+                None,
+            ),
+            restart: false,
+            model,
         })
     }
 
@@ -353,6 +308,12 @@ impl Simulator {
         sim.check_contact(time, &state)?;
         sim.settings = scenario.settings;
         sim.state = state;
+        sim.point = SolverPoint::restart(
+            time,
+            state,
+            sim.model.zone_mask(state[THETA_C], state[THETA_S]),
+            None,
+        );
         Ok(sim)
     }
 
@@ -433,7 +394,28 @@ impl Simulator {
 
     /// Sets the time without integrating (to absorb the host's rounding of communication points).
     pub fn set_time(&mut self, t: f64) {
-        self.time = t;
+        if t != self.time {
+            // Not a rounding of the same point: the trajectory cannot be continued.
+            if (t - self.time).abs() > 1e-9 * self.settings.step.min(1e-6) {
+                self.restart = true;
+            }
+            self.time = t;
+        }
+    }
+
+    /// The solver's trajectory point (at or before [`Self::time`]) and whether the next
+    /// interval restarts it at [`Self::time`].
+    pub fn solver_point(&self) -> (&SolverPoint, bool) {
+        (&self.point, self.restart)
+    }
+
+    /// Restores the trajectory (from a saved state), after checking it.
+    pub fn set_solver_point(&mut self, point: SolverPoint, restart: bool) -> Result<(), SimError> {
+        point.check(self.time).map_err(SimError::SolverPoint)?;
+        check_plausible(&point.state, point.time)?;
+        self.point = point;
+        self.restart = restart;
+        Ok(())
     }
 
     /// New input values, held from now on. The motion of a prescribed body is taken from the
@@ -441,6 +423,9 @@ impl Simulator {
     /// `x_in + vx_in (t - t_k)` from the point t_k where its motion was given.
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), SimError> {
         check_inputs(&inputs)?;
+        if inputs != self.inputs {
+            self.restart = true;
+        }
         self.inputs = inputs;
         Ok(())
     }
@@ -448,6 +433,7 @@ impl Simulator {
     /// A host gave new prescribed motion now: the prescribed bodies among `shaft`, `housing`
     /// move to it (a body that is integrated is not affected).
     pub fn prescribe(&mut self, shaft: bool, housing: bool) {
+        self.restart |= shaft || housing;
         let mut y = self.state;
         self.model.apply_prescribed(&mut y, &self.inputs);
         if shaft {
@@ -481,13 +467,18 @@ impl Simulator {
 
     fn advance(&mut self, t_end: f64, events: Option<&mut Vec<Event>>) -> Result<usize, SimError> {
         let (t0, y0) = (self.time, self.state);
-        let mut t = t0;
-        let mut y = Solved::zeros();
-        y.fixed_rows_mut::<N_STATES>(0).copy_from(&y0);
         let coupling = [
             self.model.params.shaft_coupling,
             self.model.params.housing_coupling,
         ];
+        // A prescribed body's motion is the host's at every point: its interval always starts
+        // from the communication point.
+        let prescribed = coupling.contains(&Coupling::Prescribed);
+        let start = if self.restart || prescribed {
+            SolverPoint::restart(t0, y0, self.point.zones, Some(&self.point))
+        } else {
+            self.point
+        };
         let mut paths = [None, None];
         for (b, at) in [[XS, YS, VXS, VYS], [XH, YH, VXH, VYH]]
             .into_iter()
@@ -506,77 +497,67 @@ impl Simulator {
             inputs: &self.inputs,
             t0,
             paths,
+            tolerance: self.settings.tolerance,
         };
         let limit_sq = self.implausible_offset_sq;
         let this = &*self;
-        let steps = match events {
-            None => advance_with(
-                &Rk4,
-                &system,
-                &mut t,
-                &mut y,
-                t_end,
-                self.settings.step,
-                |t, y| {
-                    if offset_sq_solved(y) > limit_sq {
-                        Err(this.implausible(t, &model_part(y)))
-                    } else {
-                        Ok(())
-                    }
-                },
-            )?,
+        let plausible = |t: f64, y: &Solved| {
+            if offset_sq_solved(y) > limit_sq {
+                Err(this.implausible(t, &model_part(y)))
+            } else {
+                Ok(())
+            }
+        };
+        let interval = match events {
+            None => trajectory::integrate::<SimError, _>(&system, &self.settings, start, t_end, plausible)?,
             Some(events) => {
                 let first = events.len();
                 let mut seen = discrete_state(&this.model, &y0);
-                let result = advance_with(
-                    &Rk4,
-                    &system,
-                    &mut t,
-                    &mut y,
-                    t_end,
-                    self.settings.step,
-                    |t, y| {
-                        if offset_sq_solved(y) > limit_sq {
-                            return Err(this.implausible(t, &model_part(y)));
-                        }
+                let result = trajectory::integrate::<SimError, _>(&system, &self.settings, start, t_end, |t, y| {
+                    plausible(t, y)?;
+                    // The steps of the trajectory before t0 were reported already.
+                    if t > t0 {
                         let now = discrete_state(&this.model, &model_part(y));
                         push_changes(events, t, y[THETA_C], seen, now);
                         seen = now;
-                        Ok(())
-                    },
-                );
+                    }
+                    Ok(())
+                });
                 if result.is_err() {
                     events.truncate(first);
                 }
                 result?
             }
         };
+        let y = interval.end;
         let mut end = model_part(&y);
         // A prescribed body ends exactly on its path (RK4 integrates a cubic exactly, but the
         // polynomial is the definition).
         for p in system.paths.iter().flatten() {
             for k in 0..2 {
-                let (x, v, _) = p.eval(k, t - t0);
+                let (x, v, _) = p.eval(k, t_end - t0);
                 end[p.at[k]] = x;
                 end[p.at[k + 2]] = v;
             }
         }
-        check_plausible(&end, t)?;
-        self.time = t;
+        check_plausible(&end, t_end)?;
+        self.time = t_end;
         self.state = end;
+        self.point = interval.point;
+        self.restart = false;
         self.path_terms = [PathTerms::default(); 2];
         self.integrals = ForceIntegrals {
-            length: t - t0,
+            length: t_end - t0,
             impulse: [y[JX], y[JX + 1]],
             moment: [y[MX], y[MX + 1]],
         };
-        if t > t0 {
+        if t_end > t0 {
             self.step_start = Some(StepStart {
-                length: t - t0,
+                length: t_end - t0,
                 velocities: [y0[VXS], y0[VYS], y0[VXH], y0[VYH]],
             });
         }
-        Ok(steps)
+        Ok(interval.steps)
     }
 
     /// The implausible-state error for state `y` at `t` (the bound was crossed); the contact

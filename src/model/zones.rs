@@ -1,0 +1,134 @@
+//! When balls enter and leave the defect zone (eqs. 18, 20-21): kinematics only. Over an
+//! interval of constant shaft speed every ball's angle from the defect centre changes at one
+//! known rate (w_c for the stationary outer race, w_c - w_s for the inner race turning with the
+//! shaft), so the instant each ball reaches an edge is known in advance: an event-located solver
+//! steps exactly onto it instead of finding it.
+
+use super::bearing::BearingModel;
+use super::defect::{wrap_angle, DefectKind};
+use std::f64::consts::TAU;
+
+impl BearingModel {
+    /// The balls inside the defect zone at these angles, bit i = ball i (the test of eqs.
+    /// 20-21, as [`BearingModel::contact_with`] applies it).
+    pub fn zone_mask(&self, cage_angle: f64, shaft_angle: f64) -> u64 {
+        let mut mask = 0;
+        self.contact_with(0.0, 0.0, cage_angle, shaft_angle, |b| {
+            if b.in_defect {
+                mask |= 1 << b.index;
+            }
+        });
+        mask
+    }
+
+    /// d/dt of every ball's angle from the defect centre at shaft speed `speed`, rad/s.
+    pub fn zone_rate(&self, speed: f64) -> f64 {
+        let cage = self.cage_ratio * speed; // eq. (6)
+        match self.defect.kind {
+            DefectKind::Inner => cage - speed, // the centre turns with the shaft, eq. (18)
+            _ => cage,
+        }
+    }
+
+    /// The next zone edge any ball reaches within `horizon` seconds, given which balls are
+    /// inside now (`mask`; the membership is carried, not re-tested, so a ball that has just
+    /// been put on an edge is not seen on the wrong side by rounding): the time from now and
+    /// the membership after it. None without a defect, at zero speed, or beyond the horizon.
+    pub fn next_zone_switch(
+        &self,
+        mask: u64,
+        cage_angle: f64,
+        shaft_angle: f64,
+        speed: f64,
+        horizon: f64,
+    ) -> Option<(f64, u64)> {
+        let rate = self.zone_rate(speed);
+        if !self.has_defect() || rate == 0.0 || !rate.is_finite() {
+            return None;
+        }
+        let half = self.defect.half_angle;
+        let from_centre = cage_angle - self.defect.centre(shaft_angle);
+        let mut best: Option<(f64, u64)> = None;
+        for (index, off) in self.offsets.iter().enumerate() {
+            let a = wrap_angle(from_centre + off.angle);
+            let inside = mask >> index & 1 == 1;
+            // The angle still to turn (in the direction of motion) to the next edge: the exit
+            // edge from inside, the entry edge (going round if need be) from outside.
+            let to_turn = match (inside, rate > 0.0) {
+                (true, true) => (half - a).max(0.0),
+                (true, false) => (a + half).max(0.0),
+                (false, true) => (-half - a).rem_euclid(TAU),
+                (false, false) => (a - half).rem_euclid(TAU),
+            };
+            let dt = to_turn / rate.abs();
+            if dt > horizon {
+                continue;
+            }
+            best = match best {
+                // Balls reaching edges at the same instant (to rounding) switch together.
+                Some((t, m)) if (dt - t).abs() <= 1e-15 * t.max(1e-9) => {
+                    Some((t.min(dt), m ^ (1 << index)))
+                }
+                Some((t, _)) if dt < t => Some((dt, mask ^ (1 << index))),
+                None => Some((dt, mask ^ (1 << index))),
+                keep => keep,
+            };
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::{BearingModel, BearingParams, DefectKind};
+
+    fn model(kind: DefectKind) -> BearingModel {
+        let mut p = BearingParams::default();
+        p.defect.kind = kind;
+        p.defect.width = 2e-3;
+        p.defect.angle = 0.4;
+        BearingModel::new(p).unwrap()
+    }
+
+    /// Following the switches from t = 0 reproduces the membership the angle test gives at
+    /// every instant in between, over many ball passes, for both races and both directions.
+    #[test]
+    fn switches_reproduce_the_angle_test() {
+        for kind in [DefectKind::Outer, DefectKind::Inner] {
+            for speed in [157.08, -90.0] {
+                let m = model(kind);
+                let angles = |t: f64| (m.cage_ratio * speed * t, speed * t);
+                let (c0, s0) = angles(0.0);
+                let mut mask = m.zone_mask(c0, s0);
+                let mut t = 0.0;
+                let mut switches = 0;
+                while t < 0.2 {
+                    let (c, s) = angles(t);
+                    let (dt, next) = m.next_zone_switch(mask, c, s, speed, 1.0).unwrap();
+                    assert!(dt >= 0.0);
+                    // Halfway to the switch, the angle test agrees with the carried mask.
+                    let (cm, sm) = angles(t + 0.5 * dt);
+                    assert_eq!(m.zone_mask(cm, sm), mask, "{kind:?} {speed} at {t}");
+                    t += dt;
+                    mask = next;
+                    switches += 1;
+                }
+                // Two edges per ball pass: 2 Nb f_rel t passes.
+                let passes = m.zone_rate(speed).abs() / std::f64::consts::TAU * 9.0 * 0.2;
+                assert!(
+                    (switches as f64 - 2.0 * passes).abs() <= 3.0,
+                    "{kind:?}: {switches} switches for {passes} passes"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn no_switch_without_a_defect_or_speed_or_within_a_short_horizon() {
+        let none = model(DefectKind::None);
+        assert!(none.next_zone_switch(0, 0.0, 0.0, 157.0, 1.0).is_none());
+        let outer = model(DefectKind::Outer);
+        assert!(outer.next_zone_switch(0, 0.0, 0.0, 0.0, 1.0).is_none());
+        assert!(outer.next_zone_switch(0, 0.0, 0.0, 157.0, 1e-9).is_none());
+    }
+}
