@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="DeepGrooveBallBearing"
-  guid="{90c828bf-170e-fa8b-74c7-c186728d0ae4}"
+  guid="{8c34b7ba-b794-3827-2b0d-bb7fe9071481}"
   description="Deep-groove ball bearing (6206) with radial clearance and local race defects: 2-DOF shaft and housing coupled by Hertzian ball contacts, after Rehab, Tian, Ball and Gu (ICAC 2015)"
   version="0.1.0"
   license="MIT OR Apache-2.0"
@@ -66,6 +66,9 @@
       <Integer min="1" max="3" />
     </SimpleType>
     <SimpleType name="BodyCoupling" description="Who owns the motion of a body: 1 = integrated, 2 = prescribed">
+      <Integer min="1" max="2" />
+    </SimpleType>
+    <SimpleType name="SolverMethod" description="The integration method: 1 = rk4, 2 = dopri5">
       <Integer min="1" max="2" />
     </SimpleType>
   </TypeDefinitions>
@@ -155,13 +158,27 @@
     <ScalarVariable name="cage.phi0" valueReference="23" description="Initial angle phi_0 of ball 1 from +X (eq. 5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="solver.step" valueReference="24" description="Internal fixed integration step of the RK4 solver (paper: 6 us); the last step before a communication point is shortened" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.method" valueReference="24" description="Integration method: rk4 (fixed step) or dopri5 (error-controlled, event-located). Either way the solver keeps its own step sequence across communication points, so the result does not depend on the host's step (1 = rk4, 2 = dopri5)" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="SolverMethod" min="1" max="2" start="1" />
+      <Annotations>
+        <Tool name="org.bearing-fmu.choices">
+          <Choices>
+            <Item name="rk4" value="1" description="Classical RK4 at the fixed step solver.step (the paper's method, 6 us)" />
+            <Item name="dopri5" value="2" description="Dormand-Prince 5(4) with error control at solver.tolerance (or the tolerance of fmi2SetupExperiment), stepping exactly onto every defect-zone edge and contact onset and loss" />
+          </Choices>
+        </Tool>
+      </Annotations>
+    </ScalarVariable>
+    <ScalarVariable name="solver.step" valueReference="25" description="RK4's fixed step (paper: 6 us), on a grid from the start time that communication points do not move" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-8" max="0.001" start="6e-6" />
     </ScalarVariable>
-    <ScalarVariable name="init.equilibrium" valueReference="25" description="false: start at rest at zero displacement (the paper); true: start at rest in static equilibrium under the initial loads" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.tolerance" valueReference="26" description="Relative tolerance of the dopri5 method; the tolerance of fmi2SetupExperiment replaces it when the host defines one" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1e-13" max="0.01" start="1e-6" />
+    </ScalarVariable>
+    <ScalarVariable name="init.equilibrium" valueReference="27" description="false: start at rest at zero displacement (the paper); true: start at rest in static equilibrium under the initial loads" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false" />
     </ScalarVariable>
-    <ScalarVariable name="coupling.shaft" valueReference="26" description="Who owns the shaft: integrated = the FMU integrates it; prescribed = its motion comes from shaft.*_in (1 = integrated, 2 = prescribed)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="coupling.shaft" valueReference="28" description="Who owns the shaft: integrated = the FMU integrates it; prescribed = its motion comes from shaft.*_in (1 = integrated, 2 = prescribed)" causality="parameter" variability="fixed" initial="exact">
       <Integer declaredType="BodyCoupling" min="1" max="2" start="1" />
       <Annotations>
         <Tool name="org.bearing-fmu.choices">
@@ -172,7 +189,7 @@
         </Tool>
       </Annotations>
     </ScalarVariable>
-    <ScalarVariable name="coupling.housing" valueReference="27" description="Who owns the housing: integrated = the FMU integrates it; prescribed = its motion comes from housing.*_in (1 = integrated, 2 = prescribed)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="coupling.housing" valueReference="29" description="Who owns the housing: integrated = the FMU integrates it; prescribed = its motion comes from housing.*_in (1 = integrated, 2 = prescribed)" causality="parameter" variability="fixed" initial="exact">
       <Integer declaredType="BodyCoupling" min="1" max="2" start="1" />
       <Annotations>
         <Tool name="org.bearing-fmu.choices">
@@ -183,236 +200,234 @@
         </Tool>
       </Annotations>
     </ScalarVariable>
-    <ScalarVariable name="bearing.K_used" valueReference="28" description="Load-deflection constant K in use (given, or from eqs. 2-3)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="bearing.K_used" valueReference="30" description="Load-deflection constant K in use (given, or from eqs. 2-3)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N/m1.5" />
     </ScalarVariable>
-    <ScalarVariable name="defect.depth_used" valueReference="29" description="Defect depth Delta in use (given, or from eq. 19)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="defect.depth_used" valueReference="31" description="Defect depth Delta in use (given, or from eq. 19)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.speed" valueReference="30" description="Shaft angular speed omega_s in rad/s (1500 rpm = 157.08 rad/s; either direction); the cage follows by eq. 6" causality="input" variability="continuous">
+    <ScalarVariable name="shaft.speed" valueReference="32" description="Shaft angular speed omega_s in rad/s (1500 rpm = 157.08 rad/s; either direction); the cage follows by eq. 6" causality="input" variability="continuous">
       <Real unit="rad/s" displayUnit="rpm" min="-4000" max="4000" start="157.07963267948966" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.F_ext_x" valueReference="31" description="External force on the shaft, X (the paper's radial load F)" causality="input" variability="continuous">
+    <ScalarVariable name="shaft.F_ext_x" valueReference="33" description="External force on the shaft, X (the paper's radial load F)" causality="input" variability="continuous">
       <Real unit="N" min="-1e6" max="1e6" start="1000" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.F_ext_y" valueReference="32" description="External force on the shaft, Y" causality="input" variability="continuous">
+    <ScalarVariable name="shaft.F_ext_y" valueReference="34" description="External force on the shaft, Y" causality="input" variability="continuous">
       <Real unit="N" min="-1e6" max="1e6" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="housing.F_ext_x" valueReference="33" description="External force on the housing, X" causality="input" variability="continuous">
+    <ScalarVariable name="housing.F_ext_x" valueReference="35" description="External force on the housing, X" causality="input" variability="continuous">
       <Real unit="N" min="-1e6" max="1e6" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="housing.F_ext_y" valueReference="34" description="External force on the housing, Y" causality="input" variability="continuous">
+    <ScalarVariable name="housing.F_ext_y" valueReference="36" description="External force on the housing, Y" causality="input" variability="continuous">
       <Real unit="N" min="-1e6" max="1e6" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.x_in" valueReference="35" description="Prescribed shaft X displacement at the communication point (coupling.shaft = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="shaft.x_in" valueReference="37" description="Prescribed shaft X displacement at the communication point (coupling.shaft = prescribed)" causality="input" variability="continuous">
       <Real unit="m" min="-0.01" max="0.01" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.y_in" valueReference="36" description="Prescribed shaft Y displacement (coupling.shaft = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="shaft.y_in" valueReference="38" description="Prescribed shaft Y displacement (coupling.shaft = prescribed)" causality="input" variability="continuous">
       <Real unit="m" min="-0.01" max="0.01" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.vx_in" valueReference="37" description="Prescribed shaft X velocity, held over the step (coupling.shaft = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="shaft.vx_in" valueReference="39" description="Prescribed shaft X velocity, held over the step (coupling.shaft = prescribed)" causality="input" variability="continuous">
       <Real unit="m/s" min="-100" max="100" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.vy_in" valueReference="38" description="Prescribed shaft Y velocity, held over the step (coupling.shaft = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="shaft.vy_in" valueReference="40" description="Prescribed shaft Y velocity, held over the step (coupling.shaft = prescribed)" causality="input" variability="continuous">
       <Real unit="m/s" min="-100" max="100" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="housing.x_in" valueReference="39" description="Prescribed housing X displacement (coupling.housing = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="housing.x_in" valueReference="41" description="Prescribed housing X displacement (coupling.housing = prescribed)" causality="input" variability="continuous">
       <Real unit="m" min="-0.01" max="0.01" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="housing.y_in" valueReference="40" description="Prescribed housing Y displacement (coupling.housing = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="housing.y_in" valueReference="42" description="Prescribed housing Y displacement (coupling.housing = prescribed)" causality="input" variability="continuous">
       <Real unit="m" min="-0.01" max="0.01" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="housing.vx_in" valueReference="41" description="Prescribed housing X velocity, held over the step (coupling.housing = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="housing.vx_in" valueReference="43" description="Prescribed housing X velocity, held over the step (coupling.housing = prescribed)" causality="input" variability="continuous">
       <Real unit="m/s" min="-100" max="100" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="housing.vy_in" valueReference="42" description="Prescribed housing Y velocity, held over the step (coupling.housing = prescribed)" causality="input" variability="continuous">
+    <ScalarVariable name="housing.vy_in" valueReference="44" description="Prescribed housing Y velocity, held over the step (coupling.housing = prescribed)" causality="input" variability="continuous">
       <Real unit="m/s" min="-100" max="100" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.x" valueReference="43" description="Shaft (inner race) X displacement x_s" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.x" valueReference="45" description="Shaft (inner race) X displacement x_s" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.y" valueReference="44" description="Shaft (inner race) Y displacement y_s" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.y" valueReference="46" description="Shaft (inner race) Y displacement y_s" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.vx" valueReference="45" description="Shaft X velocity" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.vx" valueReference="47" description="Shaft X velocity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.vy" valueReference="46" description="Shaft Y velocity" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.vy" valueReference="48" description="Shaft Y velocity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.ax" valueReference="47" description="Shaft X acceleration from eq. (14) at the communication point, instantaneous (for spectra use shaft.ax_mean)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.ax" valueReference="49" description="Shaft X acceleration from eq. (14) at the communication point, instantaneous (for spectra use shaft.ax_mean)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.ay" valueReference="48" description="Shaft Y acceleration from eq. (15) at the communication point, instantaneous (for spectra use shaft.ay_mean)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.ay" valueReference="50" description="Shaft Y acceleration from eq. (15) at the communication point, instantaneous (for spectra use shaft.ay_mean)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="housing.x" valueReference="49" description="Housing (outer race) X displacement x_h" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.x" valueReference="51" description="Housing (outer race) X displacement x_h" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="housing.y" valueReference="50" description="Housing (outer race) Y displacement y_h" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.y" valueReference="52" description="Housing (outer race) Y displacement y_h" causality="output" variability="continuous" initial="calculated">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="housing.vx" valueReference="51" description="Housing X velocity" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.vx" valueReference="53" description="Housing X velocity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="housing.vy" valueReference="52" description="Housing Y velocity" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.vy" valueReference="54" description="Housing Y velocity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="housing.ax" valueReference="53" description="Housing X acceleration from eq. (16) at the communication point, instantaneous: it jumps where a ball meets a defect edge, so sampled at the host's step it aliases (for spectra use housing.ax_mean)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.ax" valueReference="55" description="Housing X acceleration from eq. (16) at the communication point, instantaneous: it jumps where a ball meets a defect edge, so sampled at the host's step it aliases (for spectra use housing.ax_mean)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="housing.ay" valueReference="54" description="Housing Y acceleration from eq. (17) at the communication point, instantaneous (for spectra use housing.ay_mean)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.ay" valueReference="56" description="Housing Y acceleration from eq. (17) at the communication point, instantaneous (for spectra use housing.ay_mean)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Fx" valueReference="55" description="X force of the balls on the housing, sum Q_i cos phi_i (minus this acts on the shaft)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Fx" valueReference="57" description="X force of the balls on the housing, sum Q_i cos phi_i (minus this acts on the shaft)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Fy" valueReference="56" description="Y force of the balls on the housing, sum Q_i sin phi_i (minus this acts on the shaft)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Fy" valueReference="58" description="Y force of the balls on the housing, sum Q_i sin phi_i (minus this acts on the shaft)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Q_max" valueReference="57" description="Largest ball load" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Q_max" valueReference="59" description="Largest ball load" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.n_loaded" valueReference="58" description="Number of balls in contact (delta_i &gt; 0)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="bearing.n_loaded" valueReference="60" description="Number of balls in contact (delta_i &gt; 0)" causality="output" variability="discrete" initial="calculated">
       <Integer />
     </ScalarVariable>
-    <ScalarVariable name="ball[1].Q" valueReference="59" description="Load Q_1 of ball 1 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[1].Q" valueReference="61" description="Load Q_1 of ball 1 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[2].Q" valueReference="60" description="Load Q_2 of ball 2 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[2].Q" valueReference="62" description="Load Q_2 of ball 2 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[3].Q" valueReference="61" description="Load Q_3 of ball 3 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[3].Q" valueReference="63" description="Load Q_3 of ball 3 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[4].Q" valueReference="62" description="Load Q_4 of ball 4 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[4].Q" valueReference="64" description="Load Q_4 of ball 4 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[5].Q" valueReference="63" description="Load Q_5 of ball 5 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[5].Q" valueReference="65" description="Load Q_5 of ball 5 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[6].Q" valueReference="64" description="Load Q_6 of ball 6 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[6].Q" valueReference="66" description="Load Q_6 of ball 6 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[7].Q" valueReference="65" description="Load Q_7 of ball 7 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[7].Q" valueReference="67" description="Load Q_7 of ball 7 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[8].Q" valueReference="66" description="Load Q_8 of ball 8 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[8].Q" valueReference="68" description="Load Q_8 of ball 8 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="ball[9].Q" valueReference="67" description="Load Q_9 of ball 9 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ball[9].Q" valueReference="69" description="Load Q_9 of ball 9 by eq. (1); 0 when k &gt; bearing.Nb" causality="output" variability="continuous" initial="calculated">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.angle" valueReference="68" description="Shaft angle theta_s (integral of shaft.speed), not wrapped" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.angle" valueReference="70" description="Shaft angle theta_s (integral of shaft.speed), not wrapped" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" />
     </ScalarVariable>
-    <ScalarVariable name="cage.angle" valueReference="69" description="Cage angle theta_c (integral of the cage speed, eq. 6), not wrapped" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="cage.angle" valueReference="71" description="Cage angle theta_c (integral of the cage speed, eq. 6), not wrapped" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" />
     </ScalarVariable>
-    <ScalarVariable name="defect.engaged" valueReference="70" description="True while a ball is inside the defect zone (eqs. 20-21)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="defect.engaged" valueReference="72" description="True while a ball is inside the defect zone (eqs. 20-21)" causality="output" variability="discrete" initial="calculated">
       <Boolean />
     </ScalarVariable>
-    <ScalarVariable name="freq.FTF" valueReference="71" description="Fundamental train (cage) frequency at the current speed" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="freq.FTF" valueReference="73" description="Fundamental train (cage) frequency at the current speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="Hz" />
     </ScalarVariable>
-    <ScalarVariable name="freq.BPFO" valueReference="72" description="Ball pass frequency, outer race, at the current speed" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="freq.BPFO" valueReference="74" description="Ball pass frequency, outer race, at the current speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="Hz" />
     </ScalarVariable>
-    <ScalarVariable name="freq.BPFI" valueReference="73" description="Ball pass frequency, inner race, at the current speed" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="freq.BPFI" valueReference="75" description="Ball pass frequency, inner race, at the current speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="Hz" />
     </ScalarVariable>
-    <ScalarVariable name="freq.BSF" valueReference="74" description="Ball spin frequency at the current speed" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="freq.BSF" valueReference="76" description="Ball spin frequency at the current speed" causality="output" variability="continuous" initial="calculated">
       <Real unit="Hz" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.ax_mean" valueReference="75" description="Shaft X acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.ax_mean" valueReference="77" description="Shaft X acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="shaft.ay_mean" valueReference="76" description="Shaft Y acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="shaft.ay_mean" valueReference="78" description="Shaft Y acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="housing.ax_mean" valueReference="77" description="Housing X acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.ax_mean" valueReference="79" description="Housing X acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="housing.ay_mean" valueReference="78" description="Housing Y acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="housing.ay_mean" valueReference="80" description="Housing Y acceleration, mean over the last communication step, (v(t_k) - v(t_k - h))/h: a sampled accelerometer behind an averaging anti-alias filter, so spectra at the host's sampling rate do not alias; before the first step, the instantaneous value" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Jx" valueReference="79" description="X impulse of the balls on the housing over the last communication step, J = integral of bearing.Fx dt from t_k - h to t_k (integrated with the solver's states, not sampled); the shaft receives -J. A rotor model stepped under J (and the moment M) instead of a held force sees the force's mean exactly. 0 before the first step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Jx" valueReference="81" description="X impulse of the balls on the housing over the last communication step, J = integral of bearing.Fx dt from t_k - h to t_k (integrated with the solver's states, not sampled); the shaft receives -J. A rotor model stepped under J (and the moment M) instead of a held force sees the force's mean exactly. 0 before the first step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Jy" valueReference="80" description="Y impulse of the balls on the housing over the last communication step, J = integral of bearing.Fy dt from t_k - h to t_k (integrated with the solver's states, not sampled); the shaft receives -J. A rotor model stepped under J (and the moment M) instead of a held force sees the force's mean exactly. 0 before the first step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Jy" valueReference="82" description="Y impulse of the balls on the housing over the last communication step, J = integral of bearing.Fy dt from t_k - h to t_k (integrated with the solver's states, not sampled); the shaft receives -J. A rotor model stepped under J (and the moment M) instead of a held force sees the force's mean exactly. 0 before the first step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Mx" valueReference="81" description="X first moment of the balls' force on the housing over the last communication step, M = integral of bearing.Fx (t - t_k + h) dt from t_k - h to t_k (time from the step's start); the shaft receives -M. With J = bearing.Jx: the force's best linear fit over the step is J/h + 12 (M - J h/2)/h^3 (t - t_mid). 0 before the first step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Mx" valueReference="83" description="X first moment of the balls' force on the housing over the last communication step, M = integral of bearing.Fx (t - t_k + h) dt from t_k - h to t_k (time from the step's start); the shaft receives -M. With J = bearing.Jx: the force's best linear fit over the step is J/h + 12 (M - J h/2)/h^3 (t - t_mid). 0 before the first step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s2" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.My" valueReference="82" description="Y first moment of the balls' force on the housing over the last communication step, M = integral of bearing.Fy (t - t_k + h) dt from t_k - h to t_k (time from the step's start); the shaft receives -M. With J = bearing.Jy: the force's best linear fit over the step is J/h + 12 (M - J h/2)/h^3 (t - t_mid). 0 before the first step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.My" valueReference="84" description="Y first moment of the balls' force on the housing over the last communication step, M = integral of bearing.Fy (t - t_k + h) dt from t_k - h to t_k (time from the step's start); the shaft receives -M. With J = bearing.Jy: the force's best linear fit over the step is J/h + 12 (M - J h/2)/h^3 (t - t_mid). 0 before the first step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.s2" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Kxx" valueReference="83" description="Tangent contact stiffness d(bearing.Fx)/d(shaft.x - housing.x) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +X relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Kxx" valueReference="85" description="Tangent contact stiffness d(bearing.Fx)/d(shaft.x - housing.x) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +X relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Kxy" valueReference="84" description="Tangent contact stiffness d(bearing.Fx)/d(shaft.y - housing.y) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +Y relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Kxy" valueReference="86" description="Tangent contact stiffness d(bearing.Fx)/d(shaft.y - housing.y) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +Y relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Kyx" valueReference="85" description="Tangent contact stiffness d(bearing.Fy)/d(shaft.x - housing.x) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +X relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Kyx" valueReference="87" description="Tangent contact stiffness d(bearing.Fy)/d(shaft.x - housing.x) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +X relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m" />
     </ScalarVariable>
-    <ScalarVariable name="bearing.Kyy" valueReference="86" description="Tangent contact stiffness d(bearing.Fy)/d(shaft.y - housing.y) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +Y relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="bearing.Kyy" valueReference="88" description="Tangent contact stiffness d(bearing.Fy)/d(shaft.y - housing.y) at the current state: how much the balls' force on the housing grows per metre the shaft moves along +Y relative to the housing (cage and shaft angle held; the sum of n K delta^(n-1) over the loaded balls, projected). Positive (semi-)definite; on the journal the force is -F, so a rotor model adds this as a bearing stiffness (+K in M x'' + ... + K x). Kxy = Kyx. The contact has no damping: d(F)/d(shaft velocity) = 0 exactly, so no damping outputs" causality="output" variability="continuous" initial="calculated">
       <Real unit="N/m" />
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="43" dependencies="35 37" />
-      <Unknown index="44" dependencies="36 38" />
-      <Unknown index="45" dependencies="37" />
-      <Unknown index="46" dependencies="38" />
-      <Unknown index="47" dependencies="31 35 37" />
-      <Unknown index="48" dependencies="32 36 38" />
-      <Unknown index="49" dependencies="39 41" />
-      <Unknown index="50" dependencies="40 42" />
-      <Unknown index="51" dependencies="41" />
-      <Unknown index="52" dependencies="42" />
-      <Unknown index="53" dependencies="33 39 41" />
-      <Unknown index="54" dependencies="34 40 42" />
-      <Unknown index="55" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="56" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="57" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="58" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="59" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="60" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="61" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="62" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="63" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="64" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="65" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="66" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="67" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="68" dependencies="" />
-      <Unknown index="69" dependencies="" />
+      <Unknown index="45" dependencies="37 39" />
+      <Unknown index="46" dependencies="38 40" />
+      <Unknown index="47" dependencies="39" />
+      <Unknown index="48" dependencies="40" />
+      <Unknown index="49" dependencies="33 37 39" />
+      <Unknown index="50" dependencies="34 38 40" />
+      <Unknown index="51" dependencies="41 43" />
+      <Unknown index="52" dependencies="42 44" />
+      <Unknown index="53" dependencies="43" />
+      <Unknown index="54" dependencies="44" />
+      <Unknown index="55" dependencies="35 41 43" />
+      <Unknown index="56" dependencies="36 42 44" />
+      <Unknown index="57" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="58" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="59" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="60" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="61" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="62" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="63" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="64" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="65" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="66" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="67" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="68" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="69" dependencies="37 38 39 40 41 42 43 44" />
       <Unknown index="70" dependencies="" />
-      <Unknown index="71" dependencies="30" />
-      <Unknown index="72" dependencies="30" />
-      <Unknown index="73" dependencies="30" />
-      <Unknown index="74" dependencies="30" />
-      <Unknown index="75" dependencies="37" />
-      <Unknown index="76" dependencies="38" />
-      <Unknown index="77" dependencies="41" />
-      <Unknown index="78" dependencies="42" />
-      <Unknown index="79" dependencies="" />
-      <Unknown index="80" dependencies="" />
+      <Unknown index="71" dependencies="" />
+      <Unknown index="72" dependencies="" />
+      <Unknown index="73" dependencies="32" />
+      <Unknown index="74" dependencies="32" />
+      <Unknown index="75" dependencies="32" />
+      <Unknown index="76" dependencies="32" />
+      <Unknown index="77" dependencies="39" />
+      <Unknown index="78" dependencies="40" />
+      <Unknown index="79" dependencies="43" />
+      <Unknown index="80" dependencies="44" />
       <Unknown index="81" dependencies="" />
       <Unknown index="82" dependencies="" />
-      <Unknown index="83" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="84" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="85" dependencies="35 36 37 38 39 40 41 42" />
-      <Unknown index="86" dependencies="35 36 37 38 39 40 41 42" />
+      <Unknown index="83" dependencies="" />
+      <Unknown index="84" dependencies="" />
+      <Unknown index="85" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="86" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="87" dependencies="37 38 39 40 41 42 43 44" />
+      <Unknown index="88" dependencies="37 38 39 40 41 42 43 44" />
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="28" />
-      <Unknown index="29" />
-      <Unknown index="43" />
-      <Unknown index="44" />
+      <Unknown index="30" />
+      <Unknown index="31" />
       <Unknown index="45" />
       <Unknown index="46" />
       <Unknown index="47" />
@@ -455,6 +470,8 @@
       <Unknown index="84" />
       <Unknown index="85" />
       <Unknown index="86" />
+      <Unknown index="87" />
+      <Unknown index="88" />
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -40,7 +40,11 @@ fn run(s: &Scenario, h: f64) -> Vec<(f64, f64, f64)> {
 
 /// The samples of `fine` at the times of `coarse` (every `ratio`-th).
 fn thin(fine: &[(f64, f64, f64)], ratio: usize) -> Vec<(f64, f64, f64)> {
-    fine.iter().skip(ratio - 1).step_by(ratio).copied().collect()
+    fine.iter()
+        .skip(ratio - 1)
+        .step_by(ratio)
+        .copied()
+        .collect()
 }
 
 fn harmonics(run: &[(f64, f64, f64)], bpfo: f64) -> [f64; 3] {
@@ -65,10 +69,18 @@ fn check(method: SolverMethod) {
         }
         let rel_x = worst / peak;
         let (hc, hf) = (harmonics(&coarse, bpfo), harmonics(&fine, bpfo));
-        let rel_h = (0..3).map(|k| (hc[k] / hf[k] - 1.0).abs()).fold(0.0, f64::max);
+        let rel_h = (0..3)
+            .map(|k| (hc[k] / hf[k] - 1.0).abs())
+            .fold(0.0, f64::max);
         eprintln!("{method:?} h = {h:e}: housing.x {rel_x:.2e}, harmonics {rel_h:.2e} ({hc:?})");
-        assert!(rel_x < 1e-6, "{method:?} at h = {h}: housing.x differs by {rel_x:e}");
-        assert!(rel_h < 1e-4, "{method:?} at h = {h}: harmonics differ by {rel_h:e}");
+        assert!(
+            rel_x < 1e-6,
+            "{method:?} at h = {h}: housing.x differs by {rel_x:e}"
+        );
+        assert!(
+            rel_h < 1e-4,
+            "{method:?} at h = {h}: harmonics differ by {rel_h:e}"
+        );
     }
 }
 

@@ -445,9 +445,10 @@ impl FmuModel for BearingFmu {
         for x in &mut carry {
             *x = r.f64()?;
         }
-        if scenario.params.geometry.n_balls < 64 && zones >> scenario.params.geometry.n_balls != 0
-        {
-            return Err(bad(format!("zone mask {zones:#x} names balls beyond bearing.Nb")));
+        if scenario.params.geometry.n_balls < 64 && zones >> scenario.params.geometry.n_balls != 0 {
+            return Err(bad(format!(
+                "zone mask {zones:#x} names balls beyond bearing.Nb"
+            )));
         }
         let point = SolverPoint {
             time,

@@ -283,7 +283,7 @@ mod tests {
         }
         let types = m.type_definitions.unwrap().simple_types;
         let names: Vec<&str> = types.iter().map(|t| t.name.as_str()).collect();
-        assert_eq!(names, ["DefectKind", "BodyCoupling"]);
+        assert_eq!(names, ["DefectKind", "BodyCoupling", "SolverMethod"]);
         let SimpleTypeKind::Integer(defect) = &types[0].kind else {
             panic!("DefectKind must be an Integer type (libcosim ignores Enumerations)")
         };

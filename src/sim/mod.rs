@@ -10,12 +10,12 @@ pub use system::PathTerms;
 pub use trajectory::{SolverPoint, DOPRI5_MAX_STEP};
 
 use crate::model::dynamics::{State, THETA_C, THETA_S, VXH, VXS, VYH, VYS, XH, XS, YH, YS};
-use system::{model_part, HeldInputs, Path, Solved, JX, MX};
 use crate::model::limits::{ContactLimits, STATIC_CAPACITY_PRESSURE};
 use crate::model::{
     BearingModel, BearingParams, Coupling, DefectFrequencies, EquilibriumError, Inputs, ModelError,
 };
 use crate::solver::SolverError;
+use system::{model_part, HeldInputs, Path, Solved, JX, MX};
 use thiserror::Error;
 
 /// The integration method.
@@ -216,7 +216,6 @@ pub struct ForceIntegrals {
     /// M = int_0^h F tau dt, N s^2.
     pub moment: [f64; 2],
 }
-
 
 /// A running simulation.
 #[derive(Debug, Clone, PartialEq)]
@@ -509,20 +508,32 @@ impl Simulator {
             }
         };
         let interval = match events {
-            None => trajectory::integrate::<SimError, _>(&system, &self.settings, start, t_end, plausible)?,
+            None => trajectory::integrate::<SimError, _>(
+                &system,
+                &self.settings,
+                start,
+                t_end,
+                plausible,
+            )?,
             Some(events) => {
                 let first = events.len();
                 let mut seen = discrete_state(&this.model, &y0);
-                let result = trajectory::integrate::<SimError, _>(&system, &self.settings, start, t_end, |t, y| {
-                    plausible(t, y)?;
-                    // The steps of the trajectory before t0 were reported already.
-                    if t > t0 {
-                        let now = discrete_state(&this.model, &model_part(y));
-                        push_changes(events, t, y[THETA_C], seen, now);
-                        seen = now;
-                    }
-                    Ok(())
-                });
+                let result = trajectory::integrate::<SimError, _>(
+                    &system,
+                    &self.settings,
+                    start,
+                    t_end,
+                    |t, y| {
+                        plausible(t, y)?;
+                        // The steps of the trajectory before t0 were reported already.
+                        if t > t0 {
+                            let now = discrete_state(&this.model, &model_part(y));
+                            push_changes(events, t, y[THETA_C], seen, now);
+                            seen = now;
+                        }
+                        Ok(())
+                    },
+                );
                 if result.is_err() {
                     events.truncate(first);
                 }

@@ -135,7 +135,11 @@ where
 {
     let t0 = system.t0;
     if !t_end.is_finite() || t_end < t0 {
-        return Err(SolverError::Backwards { from: t0, to: t_end }.into());
+        return Err(SolverError::Backwards {
+            from: t0,
+            to: t_end,
+        }
+        .into());
     }
     let mut point = start;
     let mut y = solved_from(&start.state);
@@ -208,11 +212,7 @@ where
     for (k, c) in [JX, JX + 1, MX, MX + 1].into_iter().zip(start.carry) {
         end[k] -= c;
     }
-    Ok(Interval {
-        point,
-        end,
-        steps,
-    })
+    Ok(Interval { point, end, steps })
 }
 
 const _: () = assert!(N_SOLVED == N_STATES + 4);

@@ -41,7 +41,10 @@ mod tests {
     fn a_sine_between_bins_reads_its_amplitude() {
         let dt = 1e-4;
         let t: Vec<f64> = (0..20_000).map(|k| k as f64 * dt).collect();
-        let x: Vec<f64> = t.iter().map(|t| 0.7 * (2.0 * PI * 89.79 * t + 0.3).sin() + 2.0).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|t| 0.7 * (2.0 * PI * 89.79 * t + 0.3).sin() + 2.0)
+            .collect();
         let a = line_at(&t, &x, 89.79, 0.0);
         assert!((a - 0.7).abs() < 1e-3, "{a}");
         // Away from the line: nearly nothing.
