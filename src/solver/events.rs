@@ -228,11 +228,11 @@ where
                     }
                 }
             }
-            // Accepted.
-            let landed_on_end = reaches_end && switch.is_none() && retakes == 0;
+            // Accepted. It ends on t_end only if it was not shortened (by a rejection, a
+            // switch or a crossing) on the way.
             let t_next = match switch {
                 Some((ts, _)) => ts,
-                None if landed_on_end => t_end,
+                None if (t_end - t1).abs() <= sliver => t_end,
                 None => t1,
             };
             if t_next <= point.t {
@@ -345,6 +345,31 @@ mod tests {
             // Global error a small multiple of the tolerance (jumps located exactly).
             assert!(err < 20.0 * tol, "tol {tol}: error {err:e}");
         }
+    }
+
+    /// A landing step that the error test rejects and shortens must not be taken as having
+    /// reached the end (the state would be that of an earlier time).
+    #[test]
+    fn a_rejected_landing_step_does_not_claim_the_end() {
+        let system = Forced {
+            period: 10.0,
+            tol: 1e-10,
+        };
+        let mut p = start(&system);
+        // From rest at x = 0 under u = 1: x = 1 - cos t.
+        p.y = V2::new(0.0, 0.0);
+        p.f = system.rhs_in(true, 0.0, &p.y);
+        // An absurdly optimistic proposal: the first landing try is rejected.
+        p.h = 0.5;
+        let stats =
+            advance_events::<2, _, SolverError, _>(&system, &mut p, 0.4, true, LIMITS, |_, _| {
+                Ok(())
+            })
+            .unwrap();
+        assert!(stats.rejected >= 1, "{stats:?}");
+        assert_eq!(p.t, 0.4);
+        let err = (p.y - V2::new(1.0 - 0.4_f64.cos(), 0.4_f64.sin())).norm();
+        assert!(err < 1e-8, "error {err:e}");
     }
 
     #[test]

@@ -6,4 +6,5 @@
 #![forbid(unsafe_code)]
 
 pub mod coupling;
+pub mod solvers;
 pub mod study;

@@ -84,6 +84,9 @@ pub enum CliError {
     #[error("coupling study: {0}")]
     Coupling(#[from] bearing_cli::coupling::StudyError),
 
+    #[error("solver study: {0}")]
+    Solvers(#[from] bearing_cli::solvers::StudyError),
+
     /// A run or step of `bearing study` failed (its message names which).
     #[error("{0}")]
     Failed(String),
@@ -185,6 +188,7 @@ impl CliError {
             | CliError::Importer(_)
             | CliError::System(_)
             | CliError::Coupling(_)
+            | CliError::Solvers(_)
             | CliError::Failed(_) => EXIT_FAILURE,
         }
     }

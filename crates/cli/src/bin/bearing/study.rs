@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
-use bearing_cli::coupling;
 use bearing_cli::study::{
     run_study, CaseOverride, DefectCase, StudyConfig, StudyError, StudyOutcome,
 };
+use bearing_cli::{coupling, solvers};
 use bearing_fmu::fmu::package_spec;
 use clap::{Args, Subcommand};
 
@@ -29,6 +29,29 @@ pub enum StudyWhich {
     /// and the cubic path, each against the bearing alone at a fine step. Writes errors.csv,
     /// report.md and error_vs_step.png.
     Coupling(CouplingArgs),
+    /// Accuracy against wall time of each integration method and setting (RK4 at fixed steps,
+    /// dopri5 at tolerances) on the large outer and inner defects, against a dopri5 reference
+    /// at 1e-12. Writes errors.csv, report.md and error_vs_time.png.
+    Solvers(SolversArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SolversArgs {
+    /// The output folder.
+    #[arg(long, value_name = "DIR", default_value = "results/solvers")]
+    pub out: PathBuf,
+
+    /// Timed runs per setting (the median is reported).
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    pub repeats: usize,
+
+    /// A shorter sweep for a quick look: 0.2 s, one timed run, no RK4 check of the reference.
+    #[arg(long)]
+    pub quick: bool,
+
+    /// Do not print a line per finished run.
+    #[arg(long)]
+    pub no_progress: bool,
 }
 
 #[derive(Debug, Args)]
@@ -299,7 +322,33 @@ pub fn run(args: &StudyArgs) -> Result<String> {
     match &args.which {
         StudyWhich::Paper(a) => Ok(describe(&run_study(&config(a)?)?)),
         StudyWhich::Coupling(a) => run_coupling(a),
+        StudyWhich::Solvers(a) => run_solvers(a),
     }
+}
+
+fn run_solvers(a: &SolversArgs) -> Result<String> {
+    if a.repeats == 0 {
+        return Err(CliError::Usage("--repeats must be at least 1".into()));
+    }
+    let mut c = solvers::StudyConfig::standard(&a.out);
+    c.repeats = a.repeats;
+    if a.quick {
+        c.stop = 0.2;
+        c.settle = 0.05;
+        c.repeats = 1;
+        c.check_step = None;
+    }
+    let quiet = a.no_progress;
+    let o = solvers::run_study(&c, |what| {
+        if !quiet {
+            eprintln!("bearing study solvers: {what}");
+        }
+    })?;
+    let mut s = String::new();
+    for p in &o.written {
+        s.push_str(&format!("wrote {}\n", p.display()));
+    }
+    Ok(s)
 }
 
 fn coupling_config(a: &CouplingArgs) -> Result<coupling::StudyConfig> {
