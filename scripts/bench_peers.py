@@ -39,7 +39,7 @@ solves the ODE to its tolerance while the FMU's RK4 carries its own error at 6 u
 edges make the right-hand side jump, which RK4 resolves only to its step), so solve_ivp is held
 to a bound made of the RK4's own error, measured in the same run by a numba RK4 at a quarter
 of the step, plus the tolerance. The script exits 1 when a peer is off its bound (after
-printing the table, so the figures can be inspected), 2 when the FMU is missing.
+printing the table, so the figures can be inspected), 2 when the FMU or a package is missing.
 
 The output is a markdown table and a machine line (cores, CPU, date, load average) for
 BENCHMARKS.md; `--json FILE` writes the same figures.
@@ -553,7 +553,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: the FMU {args.fmu} is missing: build it with `bash scripts/main.sh` "
               "(or point --fmu / BEARING_FMU at one)", file=sys.stderr)
         return 2
-    import fmpy
+    try:
+        import fmpy
+        import numba  # noqa: F401
+        import scipy  # noqa: F401
+    except ImportError as e:
+        print(f"error: {e}: run this script with the packages of requirements-bench.txt, e.g. "
+              ".venv-bench/bin/python (scripts/bench_realtime.sh creates .venv-bench)", file=sys.stderr)
+        return 2
 
     info = machine()
     scenario = Scenario(
