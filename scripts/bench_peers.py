@@ -547,7 +547,7 @@ def parse_args(argv: Sequence[str] | None = None) -> argparse.Namespace:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run everything; 0 when every peer matches the FMU, 1 when one does not, 2 when the FMU is missing."""
+    """Run everything; 0 when every peer matches the FMU, 1 when one does not, 2 when the FMU or a package is missing."""
     args = parse_args(argv)
     if not args.fmu.is_file():
         print(f"error: the FMU {args.fmu} is missing: build it with `bash scripts/main.sh` "
