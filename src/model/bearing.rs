@@ -31,6 +31,10 @@ pub struct BearingModel {
     pub(crate) three_halves: bool,
     /// For ball i: (2 pi (i-1)/Nb + phi_0, its cosine, its sine) of eq. (5).
     pub(crate) offsets: Vec<BallOffset>,
+    /// The same cosines and sines as two arrays, for the right-hand side's lean loop
+    /// ([`BearingModel::contact_force_masked`]).
+    pub(crate) offset_cos: Vec<f64>,
+    pub(crate) offset_sin: Vec<f64>,
     pub(crate) inv_shaft_mass: f64,
     pub(crate) inv_housing_mass: f64,
 }
@@ -62,7 +66,7 @@ impl BearingModel {
         };
         let limits = ContactLimits::new(&contacts, &material, k, params.exponent);
         let nb = geometry.n_balls;
-        let offsets = (0..nb)
+        let offsets: Vec<BallOffset> = (0..nb)
             .map(|i| {
                 let angle = TAU * i as f64 / nb as f64 + params.cage_phase;
                 BallOffset {
@@ -82,6 +86,8 @@ impl BearingModel {
             limits,
             half_clearance: 0.5 * geometry.clearance,
             three_halves: params.exponent == 1.5,
+            offset_cos: offsets.iter().map(|o: &BallOffset| o.cos).collect(),
+            offset_sin: offsets.iter().map(|o: &BallOffset| o.sin).collect(),
             offsets,
             inv_shaft_mass: 1.0 / params.shaft.mass,
             inv_housing_mass: 1.0 / params.housing.mass,

@@ -56,9 +56,27 @@ impl BearingModel {
         cage_angle: f64,
         shaft_angle: f64,
         zones: Option<u64>,
+        each: F,
+    ) -> ContactForce {
+        let trig = cage_angle.sin_cos();
+        self.contact_in_zones_trig(dx, dy, cage_angle, trig, shaft_angle, zones, each)
+    }
+
+    /// [`Self::contact_in_zones`] with the cage angle's (sine, cosine) given: a solver that
+    /// knows them for every stage of a step (the angle rotates at a constant rate over it)
+    /// spares the right-hand side its one transcendental call.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn contact_in_zones_trig<F: FnMut(&BallContact)>(
+        &self,
+        dx: f64,
+        dy: f64,
+        cage_angle: f64,
+        (sb, cb): (f64, f64),
+        shaft_angle: f64,
+        zones: Option<u64>,
         mut each: F,
     ) -> ContactForce {
-        let (sb, cb) = cage_angle.sin_cos();
         let has_defect = self.has_defect() && zones.is_none();
         // Zone test (eqs. 20-21) without a wrap per ball: the cage's angle from the defect
         // centre is wrapped once, each ball adds its (wrapped) offset, and one correction brings
@@ -111,6 +129,59 @@ impl BearingModel {
         force
     }
 
+    /// The summed force with the zone membership given (`mask`, bit i = ball i) and the
+    /// cage angle's (sine, cosine) given: what the solvers' right-hand side needs, as
+    /// [`Self::contact_in_zones_trig`] computes it, in a loop without branches (every ball's
+    /// load is K max(delta, 0)^1.5, the defect depth is the mask bit times Delta) that the
+    /// compiler turns into two-lane vector code, with the x and y sums split over even and odd
+    /// balls. Requires n = 3/2 ([`Self::has_fast_contact`]); the sums round differently from
+    /// the per-ball loop, by an ulp or so.
+    #[inline(always)]
+    pub fn contact_force_masked(
+        &self,
+        dx: f64,
+        dy: f64,
+        (sb, cb): (f64, f64),
+        mask: u64,
+    ) -> ContactForce {
+        let (co, so) = (&self.offset_cos[..], &self.offset_sin[..]);
+        let n = co.len().min(so.len());
+        let (hc, depth, k) = (self.half_clearance, self.defect.depth, self.k);
+        let ball = |i: usize| {
+            // eq. (5) by angle addition, eq. (11), eq. (1)
+            let cos = cb * co[i] - sb * so[i];
+            let sin = sb * co[i] + cb * so[i];
+            let inside = ((mask >> i) & 1) as f64;
+            let d = (dx * cos + dy * sin - hc - inside * depth).max(0.0);
+            let q = k * d * d.sqrt();
+            (q * cos, q * sin)
+        };
+        let (mut fx, mut fy) = ([0.0; 2], [0.0; 2]);
+        let mut i = 0;
+        while i + 1 < n {
+            let (a, b) = (ball(i), ball(i + 1));
+            fx[0] += a.0;
+            fy[0] += a.1;
+            fx[1] += b.0;
+            fy[1] += b.1;
+            i += 2;
+        }
+        if i < n {
+            let a = ball(i);
+            fx[0] += a.0;
+            fy[0] += a.1;
+        }
+        ContactForce {
+            fx: fx[0] + fx[1],
+            fy: fy[0] + fy[1],
+        }
+    }
+
+    /// Whether [`Self::contact_force_masked`] applies (the Hertz exponent is 3/2).
+    pub fn has_fast_contact(&self) -> bool {
+        self.three_halves
+    }
+
     /// The summed force alone (the right-hand side's use).
     #[inline(always)]
     pub fn contact_force(
@@ -146,6 +217,42 @@ impl BearingModel {
             }
         });
         [[kxx, kxy], [kxy, kyy]]
+    }
+}
+
+#[cfg(test)]
+mod masked_tests {
+    use crate::model::{BearingModel, BearingParams, DefectKind};
+
+    /// The lean loop gives the per-ball loop's force to rounding, for every zone membership
+    /// the per-ball test can produce, at offsets where 0 to 7 balls are loaded.
+    #[test]
+    fn the_masked_loop_is_the_per_ball_loop() {
+        for nb in [7, 9, 12] {
+            let mut p = BearingParams::default();
+            p.geometry.n_balls = nb;
+            p.defect.kind = DefectKind::Outer;
+            p.defect.width = 2e-3;
+            let Ok(m) = BearingModel::new(p) else {
+                continue;
+            };
+            for k in 0..2000 {
+                let cage = k as f64 * 0.0131;
+                let (dx, dy) = (
+                    25e-6 * (k as f64 * 0.37).cos(),
+                    25e-6 * (k as f64 * 0.23).sin(),
+                );
+                let mask = m.zone_mask(cage, 0.0);
+                let slow = m.contact_in_zones(dx, dy, cage, 0.0, Some(mask), |_| {});
+                let fast = m.contact_force_masked(dx, dy, cage.sin_cos(), mask);
+                let scale = slow.fx.abs().max(slow.fy.abs()).max(1.0);
+                assert!(
+                    (slow.fx - fast.fx).abs() <= 1e-12 * scale
+                        && (slow.fy - fast.fy).abs() <= 1e-12 * scale,
+                    "nb {nb}, k {k}: {slow:?} vs {fast:?}"
+                );
+            }
+        }
     }
 }
 

@@ -99,14 +99,28 @@ impl BearingModel {
         u: &Inputs,
         zones: Option<u64>,
     ) -> (State, ContactForce) {
-        let f = self.contact_in_zones(
-            y[XS] - y[XH],
-            y[YS] - y[YH],
-            y[THETA_C],
-            y[THETA_S],
-            zones,
-            |_| {},
-        );
+        self.derivatives_in_zones_trig(y, u, zones, y[THETA_C].sin_cos())
+    }
+
+    /// [`Self::derivatives_in_zones`] with (sin, cos) of the cage angle y[THETA_C] given
+    /// ([`BearingModel::contact_in_zones_trig`]).
+    #[inline(always)]
+    pub fn derivatives_in_zones_trig(
+        &self,
+        y: &State,
+        u: &Inputs,
+        zones: Option<u64>,
+        cage_trig: (f64, f64),
+    ) -> (State, ContactForce) {
+        let (dx, dy) = (y[XS] - y[XH], y[YS] - y[YH]);
+        let f = match zones {
+            Some(mask) if self.has_fast_contact() => {
+                self.contact_force_masked(dx, dy, cage_trig, mask)
+            }
+            _ => {
+                self.contact_in_zones_trig(dx, dy, y[THETA_C], cage_trig, y[THETA_S], zones, |_| {})
+            }
+        };
         let p = &self.params;
         let mut d = State::zeros();
         d[XS] = y[VXS];

@@ -21,6 +21,39 @@ impl BearingModel {
         mask
     }
 
+    /// The zone membership over the next `span` radians that every ball's angle from the
+    /// defect centre turns (either way), if no ball reaches an edge within it: then it holds
+    /// for every stage of a solver step and the right-hand side need not test it. None when an
+    /// edge is that close, or when the zone is wider than half the ball spacing (then more than
+    /// one ball can be inside and the per-ball test is used).
+    ///
+    /// With a zone narrower than the ball spacing only the ball nearest the defect centre can be
+    /// inside, and the nearest edge of any ball is that ball's own or one of its neighbours':
+    /// one wrap for all balls.
+    #[inline]
+    pub fn zones_over(&self, cage_angle: f64, shaft_angle: f64, span: f64) -> Option<u64> {
+        if !self.has_defect() {
+            return Some(0);
+        }
+        let nb = self.offsets.len();
+        let spacing = TAU / nb as f64;
+        let half = self.defect.half_angle;
+        if 2.0 * half >= spacing || !span.is_finite() {
+            return None;
+        }
+        // The angle of ball 0 from the centre, then of the ball nearest it.
+        let q = wrap_angle(cage_angle - self.defect.centre(shaft_angle) + self.offsets[0].angle);
+        let k = (-q / spacing).round();
+        let a = q + k * spacing;
+        let nearest_edge = ((a.abs() - half).abs()).min(spacing - a.abs() - half);
+        // A margin of rounding: the per-ball test wraps each angle on its own.
+        if nearest_edge <= span + 1e-12 {
+            return None;
+        }
+        let ball = (k as i64).rem_euclid(nb as i64) as u32;
+        Some(if a.abs() <= half { 1 << ball } else { 0 })
+    }
+
     /// d/dt of every ball's angle from the defect centre at shaft speed `speed`, rad/s.
     pub fn zone_rate(&self, speed: f64) -> f64 {
         let cage = self.cage_ratio * speed; // eq. (6)
@@ -120,6 +153,49 @@ mod tests {
                     "{kind:?}: {switches} switches for {passes} passes"
                 );
             }
+        }
+    }
+
+    /// Where it answers, the one-wrap membership is the per-ball test's, at every angle and for
+    /// every angle in the span it claims.
+    #[test]
+    fn the_membership_over_a_span_is_the_per_ball_test() {
+        for kind in [DefectKind::Outer, DefectKind::Inner] {
+            let m = model(kind);
+            let (mut answered, mut inside) = (0, 0);
+            for k in 0..40_000 {
+                let cage = -7.0 + k as f64 * 3.3e-4;
+                let shaft = -2.2 * cage + 0.1;
+                let span = 2e-3;
+                if let Some(mask) = m.zones_over(cage, shaft, span) {
+                    answered += 1;
+                    inside += usize::from(mask != 0);
+                    for frac in [0.0, 0.5, 1.0] {
+                        // The angle from the centre moves by `span` at most either way.
+                        let d = span * frac;
+                        let rate_c = if kind == DefectKind::Inner {
+                            1.0 / (1.0 + 2.2)
+                        } else {
+                            1.0
+                        };
+                        let c = cage + d * rate_c;
+                        let s = shaft - 2.2 * d * rate_c;
+                        assert_eq!(m.zone_mask(c, s), mask, "{kind:?} cage {cage} + {d}");
+                    }
+                }
+            }
+            assert!(
+                answered > 30_000 && inside > 1_000,
+                "{kind:?}: {answered}, {inside}"
+            );
+        }
+        // A zone wider than half the spacing: no answer.
+        let mut p = BearingParams::default();
+        p.defect.kind = DefectKind::Outer;
+        p.defect.width = 9e-3;
+        p.geometry.n_balls = 20;
+        if let Ok(wide) = BearingModel::new(p) {
+            assert!(wide.zones_over(0.0, 0.0, 1e-4).is_none());
         }
     }
 

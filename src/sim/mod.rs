@@ -15,7 +15,8 @@ use crate::model::{
     BearingModel, BearingParams, Coupling, DefectFrequencies, EquilibriumError, Inputs, ModelError,
 };
 use crate::solver::SolverError;
-use system::{model_part, HeldInputs, Path, Solved, JX, MX};
+use std::cell::Cell;
+use system::{model_part, HeldInputs, Path, Solved, StepStart as StageShared, JX, MX};
 use thiserror::Error;
 
 /// The integration method.
@@ -497,6 +498,7 @@ impl Simulator {
             t0,
             paths,
             tolerance: self.settings.tolerance,
+            step: Cell::new(StageShared::at(start.state[THETA_C], start.state[THETA_S])),
         };
         let limit_sq = self.implausible_offset_sq;
         let this = &*self;

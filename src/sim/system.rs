@@ -8,6 +8,7 @@ use crate::model::dynamics::{
 use crate::model::{BearingModel, Inputs};
 use crate::solver::{EventSystem, OdeSystem, StepEnds};
 use nalgebra::SVector;
+use std::cell::Cell;
 
 /// The states the solver integrates: the model's [`N_STATES`], then the integrals of the ball
 /// force over the current interval, J = int F dt (x, y) and M = int F (t - t_k) dt (x, y), which
@@ -77,6 +78,105 @@ pub(super) struct HeldInputs<'a> {
     pub paths: [Option<Path>; 2],
     /// The event-located solver's relative tolerance.
     pub tolerance: f64,
+    /// What every stage of the current step shares ([`OdeSystem::begin_step`]).
+    pub step: Cell<StepStart>,
+}
+
+/// Computed once per solver step: the cage angle's sine and cosine, which each stage rotates
+/// by its angle from the step's start, and (RK4) the defect-zone membership when no ball
+/// reaches an edge during the step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct StepStart {
+    pub trig: CageTrig,
+    pub shaft_angle: f64,
+    /// The membership and the angles (cage, shaft) the step turns at most, within which it
+    /// holds.
+    pub zones: Option<(u64, f64, f64)>,
+}
+
+impl StepStart {
+    pub fn at(cage_angle: f64, shaft_angle: f64) -> Self {
+        Self {
+            trig: CageTrig::at(cage_angle),
+            shaft_angle,
+            zones: None,
+        }
+    }
+
+    /// The membership at a stage with these angles, if the step's holds there.
+    #[inline(always)]
+    fn zones_at(&self, cage_angle: f64, shaft_angle: f64) -> Option<u64> {
+        let (mask, span_c, span_s) = self.zones?;
+        ((cage_angle - self.trig.angle).abs() <= span_c
+            && (shaft_angle - self.shaft_angle).abs() <= span_s)
+            .then_some(mask)
+    }
+}
+
+/// A cage angle and its sine and cosine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct CageTrig {
+    pub angle: f64,
+    pub sin: f64,
+    pub cos: f64,
+}
+
+impl CageTrig {
+    pub fn at(angle: f64) -> Self {
+        let (sin, cos) = angle.sin_cos();
+        Self { angle, sin, cos }
+    }
+
+    /// (sin, cos) of `angle`, by rotating from this one when it is close (the stages of a
+    /// step: at most a few milliradians apart), else directly.
+    #[inline(always)]
+    pub fn rotated_to(&self, angle: f64) -> (f64, f64) {
+        let d = angle - self.angle;
+        if d == 0.0 {
+            return (self.sin, self.cos);
+        }
+        if d.abs() > 0.1 {
+            return angle.sin_cos();
+        }
+        // Taylor series of sin d and cos d in Horner form, multiplying by the reciprocals of
+        // the factorial ratios (a division per term would cost more than the library call).
+        // For |d| <= 2e-3 (RK4 and most dopri5 stages) three terms leave below 3e-23; up to
+        // 0.1 six terms leave below 3e-19: under half an ulp of the result either way.
+        const R: [f64; 10] = [
+            1.0 / 2.0,
+            1.0 / 6.0,
+            1.0 / 12.0,
+            1.0 / 20.0,
+            1.0 / 30.0,
+            1.0 / 42.0,
+            1.0 / 56.0,
+            1.0 / 72.0,
+            1.0 / 90.0,
+            1.0 / 110.0,
+        ];
+        let d2 = d * d;
+        let (sin_d, cos_d) = if d.abs() <= 2e-3 {
+            (
+                d * (1.0 - d2 * R[1] * (1.0 - d2 * R[3])),
+                1.0 - d2 * R[0] * (1.0 - d2 * R[2] * (1.0 - d2 * R[4])),
+            )
+        } else {
+            (
+                d * (1.0
+                    - d2 * R[1]
+                        * (1.0
+                            - d2 * R[3]
+                                * (1.0 - d2 * R[5] * (1.0 - d2 * R[7] * (1.0 - d2 * R[9]))))),
+                1.0 - d2
+                    * R[0]
+                    * (1.0 - d2 * R[2] * (1.0 - d2 * R[4] * (1.0 - d2 * R[6] * (1.0 - d2 * R[8])))),
+            )
+        };
+        (
+            self.sin * cos_d + self.cos * sin_d,
+            self.cos * cos_d - self.sin * sin_d,
+        )
+    }
 }
 
 impl HeldInputs<'_> {
@@ -93,7 +193,12 @@ impl HeldInputs<'_> {
                 m[p.at[k + 2]] = v;
             }
         }
-        let (d, f) = self.model.derivatives_in_zones(&m, self.inputs, zones);
+        let step = self.step.get();
+        let trig = step.trig.rotated_to(m[THETA_C]);
+        let zones = zones.or_else(|| step.zones_at(m[THETA_C], m[THETA_S]));
+        let (d, f) = self
+            .model
+            .derivatives_in_zones_trig(&m, self.inputs, zones, trig);
         let mut out = Solved::zeros();
         out.fixed_rows_mut::<N_STATES>(0).copy_from(&d);
         for p in self.paths.iter().flatten() {
@@ -129,6 +234,23 @@ impl OdeSystem<N_SOLVED> for HeldInputs<'_> {
     fn rhs(&self, t: f64, y: &Solved) -> Solved {
         self.eval(None, t, y)
     }
+
+    /// The step's trigonometry, and its zone membership if no ball reaches an edge within it
+    /// (then the stages need no per-ball zone test: the same membership the test would give).
+    #[inline(always)]
+    fn begin_step(&self, _t: f64, y: &Solved, h: f64) {
+        let mut start = StepStart::at(y[THETA_C], y[THETA_S]);
+        let speed = self.inputs.speed.abs();
+        // The angles turned over the step, with a margin for the stages' rounding.
+        let span_c = self.model.cage_ratio.abs() * speed * h * (1.0 + 1e-9) + 1e-15;
+        let span_s = speed * h * (1.0 + 1e-9) + 1e-15;
+        let span = self.model.zone_rate(speed).abs() * h * (1.0 + 1e-9);
+        start.zones = self
+            .model
+            .zones_over(y[THETA_C], y[THETA_S], span)
+            .map(|mask| (mask, span_c, span_s));
+        self.step.set(start);
+    }
 }
 
 impl EventSystem<N_SOLVED> for HeldInputs<'_> {
@@ -138,6 +260,12 @@ impl EventSystem<N_SOLVED> for HeldInputs<'_> {
     #[inline(always)]
     fn rhs_in(&self, zones: u64, t: f64, y: &Solved) -> Solved {
         self.eval(Some(zones), t, y)
+    }
+
+    #[inline(always)]
+    fn begin_step(&self, _t: f64, y: &Solved, _h: f64) {
+        // The zones are the mode's: only the trigonometry.
+        self.step.set(StepStart::at(y[THETA_C], y[THETA_S]));
     }
 
     fn next_switch(&self, zones: u64, _t: f64, y: &Solved, horizon: f64) -> Option<(f64, u64)> {
@@ -175,4 +303,24 @@ impl EventSystem<N_SOLVED> for HeldInputs<'_> {
 
 pub(super) fn model_part(y: &Solved) -> State {
     y.fixed_rows::<N_STATES>(0).into_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CageTrig;
+
+    #[test]
+    fn rotation_from_the_step_start_matches_the_library_to_an_ulp() {
+        for &a in &[0.0, 0.3, -2.0, 100.0, 12345.678] {
+            let base = CageTrig::at(a);
+            for &d in &[1e-9, 3.7e-4, -1.9e-3, 2.1e-3, -0.01, 0.0999, 0.25] {
+                let (s, c) = base.rotated_to(a + d);
+                let (s0, c0) = (a + d).sin_cos();
+                assert!(
+                    (s - s0).abs() <= 4e-16 && (c - c0).abs() <= 4e-16,
+                    "{a} + {d}"
+                );
+            }
+        }
+    }
 }

@@ -105,6 +105,7 @@ impl<const N: usize> Integrator<N> for Dopri5 {
         y: &SVector<f64, N>,
         h: f64,
     ) -> SVector<f64, N> {
+        system.begin_step(t, y, h);
         let f0 = system.rhs(t, y);
         Self::step_with_error(|t, y| system.rhs(t, y), t, y, &f0, h).y
     }

@@ -28,6 +28,10 @@ pub trait EventSystem<const N: usize> {
     /// dy/dt with the mode held.
     fn rhs_in(&self, mode: Self::Mode, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
 
+    /// As [`super::OdeSystem::begin_step`]: called before the stages of every trial step.
+    #[inline(always)]
+    fn begin_step(&self, _t: f64, _y: &SVector<f64, N>, _h: f64) {}
+
     /// The next switch after `t` (at most `horizon` later): its time and the mode after it.
     fn next_switch(
         &self,
@@ -168,6 +172,7 @@ where
         let mut rejected = false;
         let mut retakes = 0;
         loop {
+            system.begin_step(point.t, &point.y, h);
             let trial = Dopri5::step_with_error(
                 |t, y| system.rhs_in(point.mode, t, y),
                 point.t,

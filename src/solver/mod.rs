@@ -20,6 +20,13 @@ use thiserror::Error;
 /// A first-order system y' = f(t, y).
 pub trait OdeSystem<const N: usize> {
     fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// Called by every method before the stages of a step of size `h` from `(t, y)`: a system may
+    /// precompute there what its right-hand side needs at every stage of the step (the bearing:
+    /// the cage angle's sine and cosine, which then only rotate from stage to stage). The
+    /// right-hand side must give the same values without it.
+    #[inline(always)]
+    fn begin_step(&self, _t: f64, _y: &SVector<f64, N>, _h: f64) {}
 }
 
 /// One step of a one-step method.

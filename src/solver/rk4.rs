@@ -17,6 +17,7 @@ impl<const N: usize> Integrator<N> for Rk4 {
         h: f64,
     ) -> SVector<f64, N> {
         let half = 0.5 * h;
+        system.begin_step(t, y, h);
         let k1 = system.rhs(t, y);
         let k2 = system.rhs(t + half, &(y + k1 * half));
         let k3 = system.rhs(t + half, &(y + k2 * half));
