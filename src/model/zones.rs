@@ -80,10 +80,17 @@ impl BearingModel {
             return None;
         }
         let half = self.defect.half_angle;
-        let from_centre = cage_angle - self.defect.centre(shaft_angle);
+        // Ball i's angle from the centre is ball 0's plus 2 pi i / Nb: one wrap, then at most
+        // one correction per ball.
+        let first =
+            wrap_angle(cage_angle - self.defect.centre(shaft_angle) + self.offsets[0].angle);
+        let spacing = TAU / self.offsets.len() as f64;
         let mut best: Option<(f64, u64)> = None;
-        for (index, off) in self.offsets.iter().enumerate() {
-            let a = wrap_angle(from_centre + off.angle);
+        for index in 0..self.offsets.len() {
+            let mut a = first + spacing * index as f64;
+            if a > std::f64::consts::PI {
+                a -= TAU;
+            }
             let inside = mask >> index & 1 == 1;
             // The angle still to turn (in the direction of motion) to the next edge: the exit
             // edge from inside, the entry edge (going round if need be) from outside.

@@ -237,6 +237,8 @@ pub struct Simulator {
     point: SolverPoint,
     /// The inputs changed at `time`: the next interval restarts the trajectory there.
     restart: bool,
+    /// The event-located trajectory's next step, if taken for an output inside it.
+    lookahead: Option<trajectory::Lookahead>,
 }
 
 impl Simulator {
@@ -279,6 +281,7 @@ impl Simulator {
                 None,
             ),
             restart: false,
+            lookahead: None,
             model,
         })
     }
@@ -509,12 +512,14 @@ impl Simulator {
                 Ok(())
             }
         };
+        let mut lookahead = self.lookahead.clone();
         let interval = match events {
             None => trajectory::integrate::<SimError, _>(
                 &system,
                 &self.settings,
                 start,
                 t_end,
+                &mut lookahead,
                 plausible,
             )?,
             Some(events) => {
@@ -525,6 +530,7 @@ impl Simulator {
                     &self.settings,
                     start,
                     t_end,
+                    &mut lookahead,
                     |t, y| {
                         plausible(t, y)?;
                         // The steps of the trajectory before t0 were reported already.
@@ -558,6 +564,7 @@ impl Simulator {
         self.state = end;
         self.point = interval.point;
         self.restart = false;
+        self.lookahead = lookahead;
         self.path_terms = [PathTerms::default(); 2];
         self.integrals = ForceIntegrals {
             length: t_end - t0,

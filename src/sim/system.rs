@@ -220,8 +220,10 @@ impl HeldInputs<'_> {
         let (dx, dy) = (y[XS] - y[XH], y[YS] - y[YH]);
         let (dvx, dvy) = (f[XS] - f[XH], f[YS] - f[YH]);
         let w = f[THETA_C];
+        // The step's own sine and cosine, rotated: no library call.
+        let trig = self.step.get().trig.rotated_to(y[THETA_C]);
         self.model
-            .contact_in_zones(dx, dy, y[THETA_C], y[THETA_S], Some(zones), |b| {
+            .contact_in_zones_trig(dx, dy, y[THETA_C], trig, y[THETA_S], Some(zones), |b| {
                 // d/dt of eq. (11) with phi_i' = w_c (the depth is constant while zones hold).
                 let rate = dvx * b.cos + dvy * b.sin + w * (dy * b.cos - dx * b.sin);
                 out[b.index] = (b.deflection, rate);

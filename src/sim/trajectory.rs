@@ -12,6 +12,9 @@
 use super::system::{HeldInputs, Solved, JX, MX, N_SOLVED};
 use super::{SimSettings, SolverMethod};
 use crate::model::dynamics::{State, N_STATES};
+use crate::model::Inputs;
+use crate::solver::dopri5::Dense;
+use crate::solver::events::next_step;
 use crate::solver::{
     advance_events, EventLimits, EventPoint, EventSystem, Integrator, Rk4, SolverError,
 };
@@ -80,9 +83,8 @@ impl SolverPoint {
                 self.time, self.origin
             ));
         }
-        if !(self.proposed_step > 0.0 && self.proposed_step.is_finite())
-            || !(self.last_error > 0.0 && self.last_error.is_finite())
-        {
+        let positive = |v: f64| v > 0.0 && v.is_finite();
+        if !positive(self.proposed_step) || !positive(self.last_error) {
             return Err(format!(
                 "step {} s, error memory {}",
                 self.proposed_step, self.last_error
@@ -102,6 +104,88 @@ pub(super) struct Interval {
     /// Solver steps taken, the copy's included.
     pub steps: usize,
 }
+
+/// The event-located trajectory's next step, taken to give the solution at a communication
+/// point inside it, kept for the next interval: its integrals start from zero at the step's
+/// start, with the moment about `t0`. Not part of the FMU state: a restored instance takes the
+/// same step again.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lookahead {
+    key: LookaheadKey,
+    t0: f64,
+    next: EventPoint<N_SOLVED, u64>,
+    dense: Dense<N_SOLVED>,
+}
+
+/// Everything the step depends on: where it starts, the controller's state, the inputs.
+#[derive(Debug, Clone, PartialEq)]
+struct LookaheadKey {
+    t: f64,
+    state: State,
+    zones: u64,
+    h: f64,
+    err_prev: f64,
+    inputs: Inputs,
+    tolerance: f64,
+}
+
+impl LookaheadKey {
+    fn of(p: &EventPoint<N_SOLVED, u64>, system: &HeldInputs<'_>) -> Self {
+        Self {
+            t: p.t,
+            state: p.y.fixed_rows::<N_STATES>(0).into_owned(),
+            zones: p.mode,
+            h: p.h,
+            err_prev: p.err_prev,
+            inputs: *system.inputs,
+            tolerance: system.tolerance,
+        }
+    }
+}
+
+impl Lookahead {
+    /// Adds the integrals `base` has at the step's start, and moves the moment's origin from
+    /// `self.t0` to `t0`: int (t - t0) F = int (t - t0_self) F + (t0_self - t0) int F.
+    fn with_base(&self, mut y: Solved, base: &Solved, t0: f64) -> Solved {
+        let shift = self.t0 - t0;
+        for k in 0..2 {
+            y[MX + k] += shift * y[JX + k] + base[MX + k];
+            y[JX + k] += base[JX + k];
+        }
+        y
+    }
+
+    /// The point after the step, for an interval from `t0` whose integrals are `base` at its
+    /// start.
+    fn shifted(&self, base: &Solved, t0: f64) -> EventPoint<N_SOLVED, u64> {
+        let mut next = self.next;
+        next.y = self.with_base(next.y, base, t0);
+        // The FSAL stage's moment integrand F (t - t0).
+        for k in 0..2 {
+            next.f[MX + k] = next.f[JX + k] * (next.t - t0);
+        }
+        next
+    }
+
+    /// The solution at `t` inside the step, likewise.
+    fn at(&self, t: f64, base: &Solved, t0: f64) -> Solved {
+        self.with_base(self.dense.at(t), base, t0)
+    }
+}
+
+fn zero_integrals(y: &mut Solved) {
+    for k in [JX, JX + 1, MX, MX + 1] {
+        y[k] = 0.0;
+    }
+}
+
+/// `x.pipe(f)` = `f(x)`.
+trait Pipe: Sized {
+    fn pipe<R>(self, f: impl FnOnce(Self) -> R) -> R {
+        f(self)
+    }
+}
+impl<T> Pipe for T {}
 
 fn solved_from(state: &State) -> Solved {
     let mut y = Solved::zeros();
@@ -127,6 +211,7 @@ pub(super) fn integrate<E, F>(
     settings: &SimSettings,
     start: SolverPoint,
     t_end: f64,
+    lookahead: &mut Option<Lookahead>,
     mut after_step: F,
 ) -> Result<Interval, E>
 where
@@ -180,21 +265,68 @@ where
                 h_max: DOPRI5_MAX_STEP,
                 h_min: DOPRI5_MIN_STEP,
             };
+            // The first stage f(t, y) is evaluated only if a step starts from here (a step kept
+            // from the previous interval brings its own).
             let mut ep = EventPoint {
                 t: point.time,
                 y,
-                f: system.rhs_in(point.zones, point.time, &y),
+                f: Solved::zeros(),
                 mode: point.zones,
                 h: point.proposed_step,
                 err_prev: point.last_error,
             };
-            let main = advance_events(system, &mut ep, t_end, false, limits, &mut after_step)?;
-            let mut copy = ep;
-            let landing = advance_events(system, &mut copy, t_end, true, limits, &mut after_step)?;
-            steps += main.accepted + landing.accepted;
-            (point.time, point.zones) = (ep.t, ep.mode);
-            (point.proposed_step, point.last_error) = (ep.h, ep.err_prev);
-            (ep.y, copy.y)
+            let mut f_ready = false;
+            loop {
+                // A step taken for the previous interval's output, from where the trajectory
+                // stands: it is the next step, whether it ends in this interval or past it.
+                if let Some(step) = lookahead
+                    .as_ref()
+                    .filter(|l| l.key == LookaheadKey::of(&ep, system))
+                {
+                    if step.next.t > t_end {
+                        let end = step.at(t_end, &ep.y, system.t0);
+                        check_finite(&end, t_end)?;
+                        after_step(t_end, &end)?;
+                        break (ep.y, end);
+                    }
+                    ep = step.shifted(&ep.y, system.t0);
+                    f_ready = true;
+                    *lookahead = None;
+                    after_step(ep.t, &ep.y)?;
+                    continue;
+                }
+                if !f_ready {
+                    ep.f = system.rhs_in(ep.mode, ep.t, &ep.y);
+                    f_ready = true;
+                }
+                let main = advance_events(system, &mut ep, t_end, false, limits, &mut after_step)?;
+                steps += main.accepted;
+                if ep.t >= t_end {
+                    break (ep.y, ep.y);
+                }
+                // The next step reaches past t_end: the solution at t_end is its continuous
+                // extension. The step is kept and reused by the next interval unless the
+                // inputs change (it is the one the trajectory takes next either way).
+                // Integrals from zero at the step's start, so that the step can serve an
+                // interval with another start (see `Lookahead::shifted`).
+                let mut from = ep;
+                zero_integrals(&mut from.y);
+                from.f[MX] = 0.0;
+                from.f[MX + 1] = 0.0;
+                let (next, dense, stats) = next_step(system, &from, limits)?;
+                steps += stats.accepted;
+                *lookahead = Some(Lookahead {
+                    key: LookaheadKey::of(&ep, system),
+                    t0: system.t0,
+                    next,
+                    dense,
+                });
+            }
+            .pipe(|(main, end)| {
+                (point.time, point.zones) = (ep.t, ep.mode);
+                (point.proposed_step, point.last_error) = (ep.h, ep.err_prev);
+                (main, end)
+            })
         }
     };
     point.state = main.fixed_rows::<N_STATES>(0).into_owned();

@@ -44,6 +44,15 @@ const E4: f64 = 71.0 / 1920.0;
 const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
+// The continuous extension of order 4 (Hairer, Norsett & Wanner, Sec. II.6, the dense output
+// of DOPRI5): y(t + theta h) = y0 + theta (D + (1 - theta) (A + theta (B + (1 - theta) C)))
+// with D = y1 - y0, A = h k1 - D, B = D - h k7 - A and C = h sum d_i k_i.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
 
 /// Dormand-Prince 5(4). As an [`Integrator`] it takes plain fifth-order steps (for order tests);
 /// [`super::events::EventDriver`] uses [`Dopri5::step_with_error`] with error control.
@@ -59,6 +68,53 @@ pub struct Dopri5Step<const N: usize> {
     pub f: SVector<f64, N>,
     /// The local error estimate, fifth- minus fourth-order solution.
     pub error: SVector<f64, N>,
+    /// h sum d_i k_i, the last coefficient of the continuous extension ([`Dense`]).
+    pub dense: SVector<f64, N>,
+}
+
+/// The continuous extension of one accepted step: the solution anywhere inside it to fourth
+/// order, from its ends and its stages.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dense<const N: usize> {
+    pub t0: f64,
+    pub h: f64,
+    y0: SVector<f64, N>,
+    d: SVector<f64, N>,
+    a: SVector<f64, N>,
+    b: SVector<f64, N>,
+    c: SVector<f64, N>,
+}
+
+impl<const N: usize> Dense<N> {
+    /// From a step of size `h` from `(t0, y0)` with first stage `f0`.
+    pub fn new(
+        t0: f64,
+        y0: &SVector<f64, N>,
+        f0: &SVector<f64, N>,
+        h: f64,
+        s: &Dopri5Step<N>,
+    ) -> Self {
+        let d = s.y - y0;
+        let a = f0 * h - d;
+        let b = d - s.f * h - a;
+        Self {
+            t0,
+            h,
+            y0: *y0,
+            d,
+            a,
+            b,
+            c: s.dense,
+        }
+    }
+
+    /// The solution at `t` (inside the step).
+    #[inline]
+    pub fn at(&self, t: f64) -> SVector<f64, N> {
+        let th = (t - self.t0) / self.h;
+        let th1 = 1.0 - th;
+        self.y0 + (self.d + (self.a + (self.b + self.c * th1) * th) * th1) * th
+    }
 }
 
 impl Dopri5 {
@@ -89,10 +145,12 @@ impl Dopri5 {
         let y1 = y + (k1 * B1 + k3 * B3 + k4 * B4 + k5 * B5 + k6 * B6) * h;
         let k7 = rhs(t + h, &y1);
         let error = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+        let dense = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
         Dopri5Step {
             y: y1,
             f: k7,
             error,
+            dense,
         }
     }
 }
@@ -164,5 +222,23 @@ mod tests {
         );
         // The FSAL stage is f at the step's end.
         assert_eq!(s.f, Oscillator.rhs(h, &s.y));
+    }
+
+    /// The continuous extension meets both ends and is fourth order inside: its error at the
+    /// middle of a step shrinks as h^5.
+    #[test]
+    fn the_dense_output_is_fourth_order() {
+        let y0 = SVector::<f64, 2>::new(1.0, 0.0);
+        let f0 = Oscillator.rhs(0.0, &y0);
+        let mid_error = |h: f64| {
+            let s = Dopri5::step_with_error(|t, y| Oscillator.rhs(t, y), 0.0, &y0, &f0, h);
+            let d = Dense::new(0.0, &y0, &f0, h, &s);
+            assert!((d.at(0.0) - y0).norm() < 1e-15);
+            assert!((d.at(h) - s.y).norm() < 1e-15);
+            let t = 0.37 * h;
+            (d.at(t) - SVector::<f64, 2>::new(t.cos(), -t.sin())).norm()
+        };
+        let order = (mid_error(0.2) / mid_error(0.1)).log2();
+        assert!((order - 5.0).abs() < 0.3, "local order {order}");
     }
 }

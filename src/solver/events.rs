@@ -16,7 +16,7 @@
 //! `t_end` and leaves the rest for the next call, so a host's communication points do not
 //! change the solution (a copy lands on `t_end` for the output: `land = true`).
 
-use super::dopri5::Dopri5;
+use super::dopri5::{Dense, Dopri5};
 use super::hermite;
 use super::SolverError;
 use nalgebra::SVector;
@@ -151,122 +151,171 @@ where
         if reaches_end && !land {
             break;
         }
-        let mut h = if reaches_end { remaining } else { proposal };
-        // A switch inside the step shortens it.
-        let mut switch = system
-            .next_switch(point.mode, point.t, &point.y, h)
-            .filter(|&(ts, _)| ts - point.t <= h);
-        if let Some((ts, mode)) = switch {
-            if ts - point.t <= sliver.min(1e-15 * point.t.abs().max(1.0)) {
-                // Already there (within rounding): flip without stepping.
-                point.mode = mode;
-                point.f = system.rhs_in(mode, point.t, &point.y);
-                stats.switches += 1;
-                continue;
-            }
-            h = ts - point.t;
-        }
-        // `cut`: the step was shortened for an end, a switch or a crossing, so its error says
-        // nothing about the step the controller should propose.
-        let mut cut = h < proposal;
-        let mut rejected = false;
-        let mut retakes = 0;
-        loop {
-            system.begin_step(point.t, &point.y, h);
-            let trial = Dopri5::step_with_error(
-                |t, y| system.rhs_in(point.mode, t, y),
-                point.t,
-                &point.y,
-                &point.f,
-                h,
-            );
-            let finite = trial.y.iter().all(|v| v.is_finite());
-            let err = if finite {
-                system.error_norm(&point.y, &trial.y, &trial.error)
-            } else {
-                f64::INFINITY
-            };
-            if !(err <= 1.0) {
-                stats.rejected += 1;
-                rejected = true;
-                let fac = if err.is_finite() {
-                    (SAFETY * err.powf(-ALPHA)).max(FAC_MIN)
-                } else {
-                    FAC_MIN
-                };
-                h *= fac.min(1.0);
-                switch = None;
-                if h < limits.h_min {
-                    return Err(if finite {
-                        SolverError::StepTooSmall { t: point.t, h }
-                    } else {
-                        let index = trial.y.iter().position(|v| !v.is_finite()).unwrap_or(0);
-                        SolverError::NonFinite {
-                            t: point.t + h,
-                            index,
-                            value: trial.y[index],
-                        }
-                    }
-                    .into());
-                }
-                continue;
-            }
-            let t1 = point.t + h;
-            let ends = StepEnds {
-                t0: point.t,
-                y0: &point.y,
-                f0: &point.f,
-                t1,
-                y1: &trial.y,
-                f1: &trial.f,
-            };
-            if retakes < MAX_RETAKES {
-                if let Some(tc) = system.first_crossing(point.mode, &ends) {
-                    let margin = CROSSING_MARGIN * h;
-                    if tc - point.t > margin && t1 - tc > margin {
-                        h = tc - point.t;
-                        switch = None;
-                        cut = true;
-                        retakes += 1;
-                        stats.retaken += 1;
-                        continue;
-                    }
-                }
-            }
-            // Accepted. It ends on t_end only if it was not shortened (by a rejection, a
-            // switch or a crossing) on the way.
-            let t_next = match switch {
-                Some((ts, _)) => ts,
-                None if (t_end - t1).abs() <= sliver => t_end,
-                None => t1,
-            };
-            if t_next <= point.t {
-                return Err(SolverError::NoProgress { t: point.t, h }.into());
-            }
-            let err_used = err.max(1e-10);
-            if !cut {
-                let fac = SAFETY * err_used.powf(-ALPHA) * point.err_prev.powf(BETA);
-                // After a rejection the step does not grow at once (Hairer & Wanner).
-                let fac_max = if rejected { 1.0 } else { FAC_MAX };
-                point.h = h * fac.clamp(FAC_MIN, fac_max);
-                point.err_prev = err_used;
-            } else if rejected {
-                point.h = h;
-            }
-            point.t = t_next;
-            point.y = trial.y;
-            point.f = trial.f;
-            if let Some((_, mode)) = switch {
-                point.mode = mode;
-                point.f = system.rhs_in(mode, point.t, &point.y);
-                stats.switches += 1;
-            }
-            stats.accepted += 1;
+        let end = reaches_end.then_some(t_end);
+        if accept_step(system, point, end, limits, &mut stats)?.is_some() {
             after_step(point.t, &point.y)?;
-            break;
         }
     }
     Ok(stats)
+}
+
+/// The next step of the trajectory from `point`, as [`advance_events`] would take it with no
+/// end in sight, and its continuous extension: how a caller that needs the solution inside
+/// that step (a communication point) gets it without a step of its own. `point` is not
+/// changed; the step is returned as the point after it.
+pub fn next_step<const N: usize, S, E>(
+    system: &S,
+    point: &EventPoint<N, S::Mode>,
+    limits: EventLimits,
+) -> Result<(EventPoint<N, S::Mode>, Dense<N>, EventStats), E>
+where
+    S: EventSystem<N>,
+    E: From<SolverError>,
+{
+    let mut stats = EventStats::default();
+    let mut next = *point;
+    loop {
+        if let Some(dense) = accept_step(system, &mut next, None, limits, &mut stats)? {
+            return Ok((next, dense, stats));
+        }
+    }
+}
+
+/// One accepted step from `point` (or a switch at `point.t` itself, which returns None): of
+/// the proposed size, or landing on `end` when given, shortened by a switch, a rejection or a
+/// crossing. Updates `point` and returns the step's continuous extension.
+fn accept_step<const N: usize, S, E>(
+    system: &S,
+    point: &mut EventPoint<N, S::Mode>,
+    end: Option<f64>,
+    limits: EventLimits,
+    stats: &mut EventStats,
+) -> Result<Option<Dense<N>>, E>
+where
+    S: EventSystem<N>,
+    E: From<SolverError>,
+{
+    let sliver = SLIVER * limits.h_max;
+    let proposal = point.h.min(limits.h_max);
+    let mut h = match end {
+        Some(t_end) => t_end - point.t,
+        None => proposal,
+    };
+    // A switch inside the step shortens it.
+    let mut switch = system
+        .next_switch(point.mode, point.t, &point.y, h)
+        .filter(|&(ts, _)| ts - point.t <= h);
+    if let Some((ts, mode)) = switch {
+        if ts - point.t <= sliver.min(1e-15 * point.t.abs().max(1.0)) {
+            // Already there (within rounding): flip without stepping.
+            point.mode = mode;
+            point.f = system.rhs_in(mode, point.t, &point.y);
+            stats.switches += 1;
+            return Ok(None);
+        }
+        h = ts - point.t;
+    }
+    // `cut`: the step was shortened for an end, a switch or a crossing, so its error says
+    // nothing about the step the controller should propose.
+    let mut cut = h < proposal;
+    let mut rejected = false;
+    let mut retakes = 0;
+    loop {
+        system.begin_step(point.t, &point.y, h);
+        let trial = Dopri5::step_with_error(
+            |t, y| system.rhs_in(point.mode, t, y),
+            point.t,
+            &point.y,
+            &point.f,
+            h,
+        );
+        let finite = trial.y.iter().all(|v| v.is_finite());
+        let err = if finite {
+            system.error_norm(&point.y, &trial.y, &trial.error)
+        } else {
+            f64::INFINITY
+        };
+        // A NaN error (a non-finite trial) is a rejection too.
+        let accepted = err <= 1.0;
+        if !accepted {
+            stats.rejected += 1;
+            rejected = true;
+            let fac = if err.is_finite() {
+                (SAFETY * err.powf(-ALPHA)).max(FAC_MIN)
+            } else {
+                FAC_MIN
+            };
+            h *= fac.min(1.0);
+            switch = None;
+            if h < limits.h_min {
+                return Err(if finite {
+                    SolverError::StepTooSmall { t: point.t, h }
+                } else {
+                    let index = trial.y.iter().position(|v| !v.is_finite()).unwrap_or(0);
+                    SolverError::NonFinite {
+                        t: point.t + h,
+                        index,
+                        value: trial.y[index],
+                    }
+                }
+                .into());
+            }
+            continue;
+        }
+        let t1 = point.t + h;
+        let ends = StepEnds {
+            t0: point.t,
+            y0: &point.y,
+            f0: &point.f,
+            t1,
+            y1: &trial.y,
+            f1: &trial.f,
+        };
+        if retakes < MAX_RETAKES {
+            if let Some(tc) = system.first_crossing(point.mode, &ends) {
+                let margin = CROSSING_MARGIN * h;
+                if tc - point.t > margin && t1 - tc > margin {
+                    h = tc - point.t;
+                    switch = None;
+                    cut = true;
+                    retakes += 1;
+                    stats.retaken += 1;
+                    continue;
+                }
+            }
+        }
+        // Accepted. It ends on `end` only if it was not shortened (by a rejection, a switch or
+        // a crossing) on the way.
+        let t_next = match (switch, end) {
+            (Some((ts, _)), _) => ts,
+            (None, Some(t_end)) if (t_end - t1).abs() <= sliver => t_end,
+            _ => t1,
+        };
+        if t_next <= point.t {
+            return Err(SolverError::NoProgress { t: point.t, h }.into());
+        }
+        let dense = Dense::new(point.t, &point.y, &point.f, h, &trial);
+        let err_used = err.max(1e-10);
+        if !cut {
+            let fac = SAFETY * err_used.powf(-ALPHA) * point.err_prev.powf(BETA);
+            // After a rejection the step does not grow at once (Hairer & Wanner).
+            let fac_max = if rejected { 1.0 } else { FAC_MAX };
+            point.h = h * fac.clamp(FAC_MIN, fac_max);
+            point.err_prev = err_used;
+        } else if rejected {
+            point.h = h;
+        }
+        point.t = t_next;
+        point.y = trial.y;
+        point.f = trial.f;
+        if let Some((_, mode)) = switch {
+            point.mode = mode;
+            point.f = system.rhs_in(mode, point.t, &point.y);
+            stats.switches += 1;
+        }
+        stats.accepted += 1;
+        return Ok(Some(dense));
+    }
 }
 
 #[cfg(test)]

@@ -36,7 +36,7 @@ impl StudyConfig {
         Self {
             cases: vec![Case::OUTER, Case::INNER],
             rk4_steps: vec![0.25e-6, 0.5e-6, 1e-6, 2e-6, 3e-6, 6e-6, 10e-6],
-            tolerances: vec![1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10],
+            tolerances: vec![1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10],
             reference_tolerance: 1e-12,
             check_step: Some(0.05e-6),
             stop: 0.5,
@@ -230,10 +230,13 @@ fn csv(o: &StudyOutcome) -> String {
     s
 }
 
+/// The cheapest setting of a method that meets a bound, and its wall time.
+type Cheapest = Option<(Setting, f64)>;
+
 /// The verdicts the issue asks for, per case.
 struct Verdicts {
     /// (rk4 cheapest at 1 %, dopri5 cheapest at 1 %): setting and wall.
-    at_one_percent: (Option<(Setting, f64)>, Option<(Setting, f64)>),
+    at_one_percent: (Cheapest, Cheapest),
     /// The largest harmonic change between tolerance 1e-8 and 1e-10.
     tolerance_change: Option<f64>,
 }
@@ -327,7 +330,7 @@ fn markdown(o: &StudyOutcome) -> String {
         }
         let v = verdicts(c, o);
         let _ = writeln!(s, "\nAt 1 % (harmonics and housing.ax RMS within 1 %):");
-        let describe = |x: &Option<(Setting, f64)>| match x {
+        let describe = |x: &Cheapest| match x {
             Some((st, w)) => format!(
                 "{} in {:.1} ms ({:.0} x real time)",
                 st.label(),
