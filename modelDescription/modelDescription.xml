@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="DeepGrooveBallBearing"
-  guid="{8c34b7ba-b794-3827-2b0d-bb7fe9071481}"
+  guid="{3012c563-486f-68f5-1353-16724c2d5916}"
   description="Deep-groove ball bearing (6206) with radial clearance and local race defects: 2-DOF shaft and housing coupled by Hertzian ball contacts, after Rehab, Tian, Ball and Gu (ICAC 2015)"
   version="0.1.0"
   license="MIT OR Apache-2.0"
@@ -158,8 +158,8 @@
     <ScalarVariable name="cage.phi0" valueReference="23" description="Initial angle phi_0 of ball 1 from +X (eq. 5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0" />
     </ScalarVariable>
-    <ScalarVariable name="solver.method" valueReference="24" description="Integration method: rk4 (fixed step) or dopri5 (error-controlled, event-located). Either way the solver keeps its own step sequence across communication points, so the result does not depend on the host's step (1 = rk4, 2 = dopri5)" causality="parameter" variability="fixed" initial="exact">
-      <Integer declaredType="SolverMethod" min="1" max="2" start="1" />
+    <ScalarVariable name="solver.method" valueReference="24" description="Integration method: dopri5 (error-controlled, event-located; the default, the fastest to the paper's results within 1 %) or rk4 (the paper's fixed step). Either way the solver keeps its own step sequence across communication points, so the result does not depend on the host's step (1 = rk4, 2 = dopri5)" causality="parameter" variability="fixed" initial="exact">
+      <Integer declaredType="SolverMethod" min="1" max="2" start="2" />
       <Annotations>
         <Tool name="org.bearing-fmu.choices">
           <Choices>
@@ -173,7 +173,7 @@
       <Real unit="s" min="1e-8" max="0.001" start="6e-6" />
     </ScalarVariable>
     <ScalarVariable name="solver.tolerance" valueReference="26" description="Relative tolerance of the dopri5 method; the tolerance of fmi2SetupExperiment replaces it when the host defines one" causality="parameter" variability="fixed" initial="exact">
-      <Real min="1e-13" max="0.01" start="1e-6" />
+      <Real min="1e-13" max="0.01" start="0.0001" />
     </ScalarVariable>
     <ScalarVariable name="init.equilibrium" valueReference="27" description="false: start at rest at zero displacement (the paper); true: start at rest in static equilibrium under the initial loads" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false" />

@@ -13,7 +13,7 @@ use crate::model::dynamics::{State, N_STATES, VXH, VXS, VYH, VYS};
 use crate::model::Coupling;
 use crate::sim::{
     Event, ForceIntegrals, Implausible, PathTerms, Scenario, SimError, Simulator, SolverMethod,
-    SolverPoint, StepStart, TOLERANCE_RANGE,
+    SolverPoint, StepStart, FIRST_STAGE_LEN, TOLERANCE_RANGE,
 };
 use crate::solver::SolverError;
 
@@ -216,8 +216,10 @@ impl FmuModel for BearingFmu {
         log: &HostLogger,
     ) -> Result<(), String> {
         let mut scenario = self.scenario;
-        if let Some(tolerance) = experiment.tolerance {
-            // The host's tolerance replaces solver.tolerance (it is the host's to choose).
+        let uses_tolerance = scenario.settings.method == SolverMethod::Dopri5;
+        if let Some(tolerance) = experiment.tolerance.filter(|_| uses_tolerance) {
+            // The host's tolerance replaces solver.tolerance (it is the host's to choose);
+            // rk4 has none to replace, so it does not object to a host's habit.
             if !(TOLERANCE_RANGE.0..=TOLERANCE_RANGE.1).contains(&tolerance) {
                 return Err(format!(
                     "the tolerance {tolerance} given to fmi2SetupExperiment is out of range: the \
@@ -343,7 +345,8 @@ impl FmuModel for BearingFmu {
     /// accelerations are computed from them) and the ball force's impulse (x, y) and first
     /// moment (x, y) over that interval f64; then the solver's trajectory: restart flag u8,
     /// time f64, N_STATES states f64, RK4 grid origin f64 and index u64, zone mask u64, proposed
-    /// step f64, error memory f64, carried integrals 4 x f64. Format version 4 added the
+    /// step f64, error memory f64, carried integrals 4 x f64, first-stage flag u8, its moment
+    /// origin f64 and FIRST_STAGE_LEN x f64. Format version 4 added the
     /// trajectory; 3 added the input derivatives and
     /// the force integrals; version 2 added the last interval (version 1 had no
     /// mean-acceleration outputs).
@@ -377,6 +380,11 @@ impl FmuModel for BearingFmu {
                 .into_iter()
                 .chain(point.carry)
             {
+                p.extend_from_slice(&x.to_le_bytes());
+            }
+            p.push(u8::from(point.first_stage.is_some()));
+            p.extend_from_slice(&point.first_stage_t0.to_le_bytes());
+            for x in point.first_stage.unwrap_or([0.0; FIRST_STAGE_LEN]) {
                 p.extend_from_slice(&x.to_le_bytes());
             }
         }
@@ -450,6 +458,16 @@ impl FmuModel for BearingFmu {
                 "zone mask {zones:#x} names balls beyond bearing.Nb"
             )));
         }
+        let has_first_stage = match r.u8()? {
+            0 => false,
+            1 => true,
+            other => return Err(bad(format!("first-stage flag {other}"))),
+        };
+        let first_stage_t0 = r.f64()?;
+        let mut first_stage = [0.0; FIRST_STAGE_LEN];
+        for x in &mut first_stage {
+            *x = r.f64()?;
+        }
         let point = SolverPoint {
             time,
             state,
@@ -459,6 +477,8 @@ impl FmuModel for BearingFmu {
             proposed_step,
             last_error,
             carry,
+            first_stage: has_first_stage.then_some(first_stage),
+            first_stage_t0,
         };
         sim.set_solver_point(point, restart)
             .map_err(|e| bad(e.to_string()))?;

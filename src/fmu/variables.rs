@@ -494,11 +494,11 @@ pub(super) fn build_table() -> VariableTable<Quantity> {
         Q::SolverMethod,
         "solver.method",
         &SOLVER_METHOD,
-        1,
-        "Integration method: rk4 (fixed step) or dopri5 (error-controlled, event-located). Either way the solver keeps its own step sequence across communication points, so the result does not depend on the host's step",
+        2,
+        "Integration method: dopri5 (error-controlled, event-located; the default, the fastest to the paper's results within 1 %) or rk4 (the paper's fixed step). Either way the solver keeps its own step sequence across communication points, so the result does not depend on the host's step",
     );
     t.param(Q::SolverStep, "solver.step", 6e-6, "s", Some(1e-8), Some(1e-3), "RK4's fixed step (paper: 6 us), on a grid from the start time that communication points do not move");
-    t.param(Q::SolverTolerance, "solver.tolerance", 1e-6, "", Some(1e-13), Some(1e-2), "Relative tolerance of the dopri5 method; the tolerance of fmi2SetupExperiment replaces it when the host defines one");
+    t.param(Q::SolverTolerance, "solver.tolerance", crate::sim::DEFAULT_TOLERANCE, "", Some(1e-13), Some(1e-2), "Relative tolerance of the dopri5 method; the tolerance of fmi2SetupExperiment replaces it when the host defines one");
     t.bool_param(Q::InitEquilibrium, "init.equilibrium", false, "false: start at rest at zero displacement (the paper); true: start at rest in static equilibrium under the initial loads");
     t.choice_param(
         Q::ShaftCoupling,

@@ -7,7 +7,7 @@ mod system;
 mod trajectory;
 
 pub use system::PathTerms;
-pub use trajectory::{SolverPoint, DOPRI5_MAX_STEP};
+pub use trajectory::{SolverPoint, DOPRI5_MAX_STEP, FIRST_STAGE_LEN};
 
 use crate::model::dynamics::{State, THETA_C, THETA_S, VXH, VXS, VYH, VYS, XH, XS, YH, YS};
 use crate::model::limits::{ContactLimits, STATIC_CAPACITY_PRESSURE};
@@ -23,10 +23,13 @@ use thiserror::Error;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverMethod {
     /// Classical RK4 at the fixed step [`SimSettings::step`] (the paper's method at 6 us).
-    #[default]
     Rk4,
     /// Dormand-Prince 5(4) with error control at [`SimSettings::tolerance`], stepping exactly
-    /// onto every ball's defect-zone edges and contact onsets and losses.
+    /// onto every ball's defect-zone edges and contact onsets and losses. The default: on the
+    /// paper's large defects it is within 0.07 % of the converged solution at the default
+    /// tolerance, in a fifth of the time RK4 takes at 6 us, whose error is 1.2-1.4 %
+    /// (`bearing study solvers`, BENCHMARKS.md).
+    #[default]
     Dopri5,
 }
 
@@ -47,11 +50,16 @@ impl Default for SimSettings {
         Self {
             method: SolverMethod::default(),
             step: 6e-6,
-            tolerance: 1e-6,
+            tolerance: DEFAULT_TOLERANCE,
             init_equilibrium: false,
         }
     }
 }
+
+/// The default relative tolerance of dopri5: the loosest of the sweep whose error on the
+/// paper's large defects stays an order of magnitude inside 1 % (0.05-0.07 % in housing.ax RMS;
+/// 1e-3 gives 0.6-0.8 %, too close).
+pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 
 /// The range of [`SimSettings::tolerance`].
 pub const TOLERANCE_RANGE: (f64, f64) = (1e-13, 1e-2);
@@ -489,6 +497,7 @@ impl Simulator {
         {
             if coupling[b] == Coupling::Prescribed {
                 paths[b] = Some(Path {
+                    t0,
                     at,
                     start: at.map(|i| y0[i]),
                     terms: self.path_terms[b],

@@ -33,6 +33,8 @@ pub struct PathTerms {
 /// A prescribed body's path over an interval: its state at the start and the higher terms.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Path {
+    /// Where the path starts (the communication point), s.
+    pub t0: f64,
     /// Indices of x, y, vx, vy in the state.
     pub at: [usize; 4],
     pub start: [f64; 4],
@@ -69,10 +71,12 @@ const ERROR_SCALES: [f64; 8] = [
     VELOCITY_SCALE,
 ];
 
-/// The model as an ODE system under held inputs over one interval from `t0`.
+/// The model as an ODE system under held inputs over one interval.
+#[derive(Clone)]
 pub(super) struct HeldInputs<'a> {
     pub model: &'a BearingModel,
     pub inputs: &'a Inputs,
+    /// The origin of the first moment M = int F (t - t0) dt: the interval's start.
     pub t0: f64,
     /// Prescribed bodies (shaft, housing) and their paths.
     pub paths: [Option<Path>; 2],
@@ -188,7 +192,7 @@ impl HeldInputs<'_> {
         // A prescribed body is where its path says at every stage, exactly.
         for p in self.paths.iter().flatten() {
             for k in 0..2 {
-                let (x, v, _) = p.eval(k, tau);
+                let (x, v, _) = p.eval(k, t - p.t0);
                 m[p.at[k]] = x;
                 m[p.at[k + 2]] = v;
             }
@@ -203,7 +207,7 @@ impl HeldInputs<'_> {
         out.fixed_rows_mut::<N_STATES>(0).copy_from(&d);
         for p in self.paths.iter().flatten() {
             for k in 0..2 {
-                let (_, v, a) = p.eval(k, tau);
+                let (_, v, a) = p.eval(k, t - p.t0);
                 out[p.at[k]] = v;
                 out[p.at[k + 2]] = a;
             }

@@ -23,6 +23,9 @@ use crate::solver::{
 /// resonance (about 0.6 ms for the 6206 under 1000 N), so that the contact crossings of a
 /// ball that grazes the race inside one step are not stepped over.
 pub const DOPRI5_MAX_STEP: f64 = 2e-4;
+/// The length of [`SolverPoint::first_stage`]: the model's states and the four integrals.
+pub const FIRST_STAGE_LEN: usize = N_SOLVED;
+
 /// Its smallest step before it gives up, s.
 pub const DOPRI5_MIN_STEP: f64 = 1e-14;
 /// Its first step, s (the controller grows it by up to 5x a step).
@@ -50,6 +53,12 @@ pub struct SolverPoint {
     /// the communication point (x, y). The next interval's integrals start at `time` and
     /// subtract them.
     pub carry: [f64; 4],
+    /// Event-located: the first stage f(time, state) of the next step as the trajectory has
+    /// it (the last step's FSAL stage), with its first-moment entries about `first_stage_t0`;
+    /// None after a restart (then it is evaluated). Kept so that a restored state continues
+    /// with the very same numbers.
+    pub first_stage: Option<[f64; N_SOLVED]>,
+    pub first_stage_t0: f64,
 }
 
 impl SolverPoint {
@@ -65,6 +74,8 @@ impl SolverPoint {
             proposed_step: previous.map_or(DOPRI5_FIRST_STEP, |p| p.proposed_step),
             last_error: previous.map_or(1e-4, |p| p.last_error),
             carry: [0.0; 4],
+            first_stage: None,
+            first_stage_t0: time,
         }
     }
 
@@ -73,7 +84,9 @@ impl SolverPoint {
         let finite = self.time.is_finite()
             && self.state.iter().all(|v| v.is_finite())
             && self.origin.is_finite()
-            && self.carry.iter().all(|v| v.is_finite());
+            && self.carry.iter().all(|v| v.is_finite())
+            && self.first_stage_t0.is_finite()
+            && self.first_stage.iter().flatten().all(|v| v.is_finite());
         if !finite {
             return Err("a non-finite value".into());
         }
@@ -276,14 +289,47 @@ where
                 err_prev: point.last_error,
             };
             let mut f_ready = false;
+            if let Some(f) = point.first_stage {
+                ep.f = Solved::from(f);
+                // Its moment entries F (t - t0) move to this interval's origin.
+                for k in 0..2 {
+                    ep.f[MX + k] = ep.f[JX + k] * (ep.t - system.t0);
+                }
+                f_ready = true;
+            }
+            // The first step from where the trajectory stands is always taken on its own, its
+            // moments about its own start: then it reads the same whether it was kept from the
+            // previous interval (which needed it for its output) or is taken afresh (after a
+            // restored state), and a restored instance continues bit for bit.
             loop {
-                // A step taken for the previous interval's output, from where the trajectory
-                // stands: it is the next step, whether it ends in this interval or past it.
-                if let Some(step) = lookahead
-                    .as_ref()
-                    .filter(|l| l.key == LookaheadKey::of(&ep, system))
                 {
+                    let key = LookaheadKey::of(&ep, system);
+                    if !lookahead.as_ref().is_some_and(|l| l.key == key) {
+                        if !f_ready {
+                            ep.f = system.rhs_in(ep.mode, ep.t, &ep.y);
+                            f_ready = true;
+                        }
+                        let mut from = ep;
+                        zero_integrals(&mut from.y);
+                        from.f[MX] = 0.0;
+                        from.f[MX + 1] = 0.0;
+                        let own = HeldInputs {
+                            t0: ep.t,
+                            ..system.clone()
+                        };
+                        let (next, dense, stats) = next_step(&own, &from, limits)?;
+                        steps += stats.accepted;
+                        *lookahead = Some(Lookahead {
+                            key,
+                            t0: ep.t,
+                            next,
+                            dense,
+                        });
+                    }
+                    let step = lookahead.as_ref().expect("just made");
                     if step.next.t > t_end {
+                        // The step reaches past t_end: the solution there is its continuous
+                        // extension, and the step is kept for the next interval.
                         let end = step.at(t_end, &ep.y, system.t0);
                         check_finite(&end, t_end)?;
                         after_step(t_end, &end)?;
@@ -293,38 +339,24 @@ where
                     f_ready = true;
                     *lookahead = None;
                     after_step(ep.t, &ep.y)?;
-                    continue;
-                }
-                if !f_ready {
-                    ep.f = system.rhs_in(ep.mode, ep.t, &ep.y);
-                    f_ready = true;
+                    if ep.t >= t_end {
+                        break (ep.y, ep.y);
+                    }
                 }
                 let main = advance_events(system, &mut ep, t_end, false, limits, &mut after_step)?;
                 steps += main.accepted;
                 if ep.t >= t_end {
                     break (ep.y, ep.y);
                 }
-                // The next step reaches past t_end: the solution at t_end is its continuous
-                // extension. The step is kept and reused by the next interval unless the
-                // inputs change (it is the one the trajectory takes next either way).
-                // Integrals from zero at the step's start, so that the step can serve an
-                // interval with another start (see `Lookahead::shifted`).
-                let mut from = ep;
-                zero_integrals(&mut from.y);
-                from.f[MX] = 0.0;
-                from.f[MX + 1] = 0.0;
-                let (next, dense, stats) = next_step(system, &from, limits)?;
-                steps += stats.accepted;
-                *lookahead = Some(Lookahead {
-                    key: LookaheadKey::of(&ep, system),
-                    t0: system.t0,
-                    next,
-                    dense,
-                });
+                // The next step reaches past t_end: it is taken on its own (above).
             }
             .pipe(|(main, end)| {
                 (point.time, point.zones) = (ep.t, ep.mode);
                 (point.proposed_step, point.last_error) = (ep.h, ep.err_prev);
+                if f_ready {
+                    point.first_stage = Some(ep.f.into());
+                    point.first_stage_t0 = system.t0;
+                }
                 (main, end)
             })
         }

@@ -220,10 +220,15 @@ fn ok(what: &str, status: fmi::importer::Status, inst: &Instance) {
     );
 }
 
-/// Makes the next fmi2DoStep fail: the largest internal step (1e-3 s) is far beyond the RK4
-/// stability limit of the contact and housing modes, so the solution overflows to a non-finite
-/// value within one communication step and fmi2DoStep returns fmi2Discard.
+/// Makes the next fmi2DoStep fail: RK4 (solver.method = 1) at its largest internal step
+/// (1e-3 s) is far beyond the stability limit of the contact and housing modes, so the solution
+/// overflows to a non-finite value within one communication step and fmi2DoStep returns
+/// fmi2Discard. (The default dopri5 controls its step and does not blow up.)
 pub fn configure_blow_up(inst: &mut Instance) {
+    let s = inst
+        .set_integer(&[vr("solver.method")], &[1])
+        .expect("importer");
+    ok("fmi2SetInteger(solver.method = rk4)", s, inst);
     let s = inst
         .set_real(&[vr("solver.step")], &[1e-3])
         .expect("importer");
