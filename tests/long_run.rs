@@ -240,6 +240,12 @@ fn a_solution_that_becomes_non_finite_is_discarded_with_a_logged_reason() {
     const H: f64 = 1e-3;
     let mut inst = new_instance("blow-up", true);
     large_inner_defect_at_largest_clearance(&mut inst);
+    // RK4 at its largest step is unstable on the contact; the default dopri5 is not.
+    ok(
+        inst.set_integer(&[vr("solver.method")], &[1]).unwrap(),
+        "solver.method = rk4",
+        &inst,
+    );
     ok(
         inst.set_real(&[vr("solver.step")], &[1e-3]).unwrap(),
         "solver.step = 1e-3",

@@ -112,7 +112,9 @@ fn bpfo_harmonics(method: SolverMethod, step: f64, tol: f64) -> [f64; 3] {
 }
 
 fn largest_relative_difference(a: [f64; 3], b: [f64; 3]) -> f64 {
-    (0..3).map(|k| (a[k] / b[k] - 1.0).abs()).fold(0.0, f64::max)
+    (0..3)
+        .map(|k| (a[k] / b[k] - 1.0).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Event location: with the defect edges and contact changes stepped onto, the harmonics no
@@ -123,14 +125,20 @@ fn largest_relative_difference(a: [f64; 3], b: [f64; 3]) -> f64 {
 #[test]
 fn located_events_make_the_harmonics_step_independent() {
     let dp = SolverMethod::Dopri5;
-    let (h8, h10) = (bpfo_harmonics(dp, 6e-6, 1e-8), bpfo_harmonics(dp, 6e-6, 1e-10));
+    let (h8, h10) = (
+        bpfo_harmonics(dp, 6e-6, 1e-8),
+        bpfo_harmonics(dp, 6e-6, 1e-10),
+    );
     let tight = largest_relative_difference(h8, h10);
     assert!(tight < 1e-3, "tolerance 1e-8 vs 1e-10: {tight:e}");
     let default = bpfo_harmonics(dp, 6e-6, bearing_fmu::sim::DEFAULT_TOLERANCE);
     let default_err = largest_relative_difference(default, h10);
     assert!(default_err < 1e-2, "default tolerance: {default_err:e}");
     let rk = SolverMethod::Rk4;
-    let (r6, r3) = (bpfo_harmonics(rk, 6e-6, 1e-6), bpfo_harmonics(rk, 3e-6, 1e-6));
+    let (r6, r3) = (
+        bpfo_harmonics(rk, 6e-6, 1e-6),
+        bpfo_harmonics(rk, 3e-6, 1e-6),
+    );
     let rk_spread = largest_relative_difference(r6, r3);
     assert!(
         rk_spread > default_err,

@@ -409,14 +409,15 @@ def test_the_fmus_discard_reason_shows_in_libcosims_log_at_warning_level(fmu_pat
     """libcosim files messages of status fmi2Discard at debug level, which its users do not see,
     and its own error for the step says only "Step not complete"; the FMU therefore sends the
     reason of a discarded step with status fmi2Warning. At libcosim's WARNING level the reason
-    must show, and name its cause. A 1 ms internal step at a 1 ms communication step makes the
-    explicit solver run away."""
+    must show, and name its cause. RK4 (solver.method = 1) at a 1 ms internal step and a 1 ms
+    communication step runs away."""
     log_output_level(CosimLogLevel.WARNING)
     try:
         execution = CosimExecution.from_step_size(1_000_000)
         slave = CosimLocalSlave(fmu_path=str(fmu_path), instance_name=INSTANCE)
         index = execution.add_local_slave(slave)
         variables = listing(execution, index)
+        set_initial(execution, index, variables, "solver.method", 1)
         set_initial(execution, index, variables, "solver.step", 1e-3)
         ok = execution.step(20)
         error = last_error()

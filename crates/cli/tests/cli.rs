@@ -378,7 +378,12 @@ fn failures_leave_no_partial_file_and_keep_an_earlier_result() {
 
     // A run that blows up (an internal step far too large for the contact stiffness) fails
     // with exit 1 and leaves the earlier result as it was.
-    let o = simulate(&out, "0.05", "1e-3", &["--set", "solver.step=1e-3"]);
+    let o = simulate(
+        &out,
+        "0.05",
+        "1e-3",
+        &["--set", "solver.method=rk4", "--set", "solver.step=1e-3"],
+    );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("no real bearing gets there"),

@@ -134,13 +134,22 @@ fn the_same_error_exits_with_the_same_code_in_simulate_and_run_fmu() {
     ] {
         let stop = if code == 1 { "0.05" } else { "0.002" };
         let dt = if code == 1 { "1e-3" } else { "1e-4" };
-        let native = simulate(out.to_str().unwrap(), stop, dt, &["--set", set]);
+        // RK4 (the step is its own); the default dopri5 controls its step.
+        let method = "solver.method=rk4";
+        let native = simulate(
+            out.to_str().unwrap(),
+            stop,
+            dt,
+            &["--set", method, "--set", set],
+        );
         let mut args = vec!["run-fmu", fmu.to_str().unwrap(), "--stop-time", stop];
         args.extend([
             "--output-interval",
             dt,
             "--out",
             out.to_str().unwrap(),
+            "--set",
+            method,
             "--set",
             set,
         ]);

@@ -451,7 +451,7 @@ fn a_discarded_step_names_the_component_and_the_time_and_keeps_the_rows_as_other
     let text = format!(
         "name = \"blow\"\n[experiment]\nstop = 0.05\nstep = 1e-3\n\
          [[components]]\nname = \"A\"\nfmu = {fmu:?}\n\
-         [components.parameters]\n\"solver.step\" = 1e-3\n\
+         [components.parameters]\n\"solver.method\" = 1\n\"solver.step\" = 1e-3\n\
          [[components]]\nname = \"B\"\nfmu = {fmu:?}\n\
          [components.parameters]\n\"coupling.housing\" = \"prescribed\"\n\
          [[connections]]\nfrom = \"A.housing.x\"\nto = \"B.housing.x_in\"\n"

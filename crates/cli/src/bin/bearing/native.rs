@@ -43,7 +43,7 @@ impl Summary {
     pub fn line(&self) -> String {
         let wall = self.wall.as_secs_f64();
         format!(
-            "wrote {}{} ({} rows, t = {} .. {} s, {} RK4 steps, {:.3} s wall, {:.3} simulated s \
+            "wrote {}{} ({} rows, t = {} .. {} s, {} solver steps, {:.3} s wall, {:.3} simulated s \
              per wall s)",
             self.written,
             self.sidecar
