@@ -381,6 +381,28 @@ def acceleration_spectrum_from_velocity(t, v, t_from, t_to):
     return f, 2.0 * np.pi * f * v_amp, df
 
 
+def acceleration_line_from_velocity(t, v, f, t_from):
+    """Amplitude of the acceleration at exactly the frequency f, 2 pi f |V(f)|, from the velocity
+    samples v at times t >= t_from: a Hann-windowed DTFT of v (mean removed) evaluated at f
+    itself, not at the nearest FFT bin, scaled so that a sine of amplitude A reads A
+    (2 |sum w v exp(-2 pi i f t)| / sum w).
+
+    The samples are taken as equidistant (the window runs over the sample index). Two runs
+    compared with this must be given the same time points: the samples, not only the signal, set the value (in the outer-defect run the
+    BPFO line from 1e-3 s samples is over 10 % above the one from 1e-5 s samples of the same run,
+    through aliasing).
+    Uses the velocity for the reason given in acceleration_spectrum_from_velocity."""
+    t = np.asarray(t, dtype=np.float64)
+    v = np.asarray(v, dtype=np.float64)
+    keep = t >= t_from - 1e-9 * (t[-1] - t[0])
+    ts, vs = t[keep], v[keep] - v[keep].mean()
+    if ts.size < 16:
+        raise ValueError(f"only {ts.size} samples at t >= {t_from}")
+    w = np.hanning(ts.size)
+    z = np.sum(w * vs * np.exp(-2j * np.pi * f * ts))
+    return float(2.0 * np.pi * f * 2.0 * abs(z) / w.sum())
+
+
 def harmonic_line(f, a, df, f0, k):
     """The spectrum around the k-th harmonic of f0, within the band (k - 1/2) f0 .. (k + 1/2) f0.
 
