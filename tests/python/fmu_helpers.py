@@ -330,6 +330,8 @@ def state_inputs(t):
 
 # BodyCoupling codes of coupling.shaft and coupling.housing (fmi.md): 1 integrated, 2 prescribed.
 COUPLING_INTEGRATED, COUPLING_PRESCRIBED = 1, 2
+# solver.method codes.
+SOLVER_RK4, SOLVER_DOPRI5 = 1, 2
 
 # The run both hosts make: 0.5 s at a 1e-4 s communication step, 5000 steps.
 HOST_STOP = 0.5

@@ -239,9 +239,8 @@ def test_container_outer_defect_bpfo_line_and_harmonics(container_runs, model_de
 
 # A valid value for each parameter, other than its declared start value. The geometry must keep
 # d_o - d_i = 2 D and d_m = (d_i + d_o) / 2 within 1 %: each diameter moves alone by a little.
-# d_i enters only the inner defect's angular width W / d_i, and the ball-defect edges are not
-# located as events (README): a change of the width by less than a solver step's travel shows in
-# no output, so d_i moves by 0.3 %, near the limit.
+# d_i enters only the inner defect's angular width W / d_i: d_i moves by 0.3 %. solver.step acts
+# only with rk4 and solver.tolerance only with dopri5 (the default): the "rk4" base has the other.
 NON_DEFAULT = {
     "bearing.D": 9.49e-3,
     "bearing.d_m": 47.00e-3,
@@ -266,7 +265,9 @@ NON_DEFAULT = {
     "defect.angle": 0.3,
     "defect.depth": 5e-6,
     "cage.phi0": 0.2,
+    "solver.method": H.SOLVER_RK4,
     "solver.step": 5e-6,
+    "solver.tolerance": 1e-6,
     "init.equilibrium": True,
     "coupling.shaft": H.COUPLING_PRESCRIBED,
     "coupling.housing": H.COUPLING_PRESCRIBED,
@@ -278,6 +279,7 @@ NON_DEFAULT = {
 EFFECT_BASES = {
     "outer": {"defect.kind": H.DEFECT_OUTER, "defect.width": 2e-3},
     "inner": {"defect.kind": H.DEFECT_INNER, "defect.width": 2e-3},
+    "rk4": {"defect.kind": H.DEFECT_OUTER, "defect.width": 2e-3, "solver.method": H.SOLVER_RK4},
 }
 EFFECT_STEPS = 500
 

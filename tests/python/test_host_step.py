@@ -257,8 +257,8 @@ NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 
 @pytest.mark.parametrize(
     "method, tolerance",
-    [(DOPRI5, 0.5), (DOPRI5, 1e-14), (RK4, 0.5)],
-    ids=["dopri5-0.5", "dopri5-1e-14", "rk4-0.5"],
+    [(DOPRI5, 0.5), (DOPRI5, 1e-14)],
+    ids=["dopri5-0.5", "dopri5-1e-14"],
 )
 def test_a_tolerance_out_of_range_fails_initialization(fmu_path, method, tolerance):
     _, raised, messages = logged_run(fmu_path, start_values(method), tolerance)
@@ -280,6 +280,19 @@ def test_a_tolerance_out_of_range_fails_initialization(fmu_path, method, toleran
     assert ranged, f"no error message names the range [1e-13, 1e-2]: {messages}"
     assert any(float(x) == tolerance for m in ranged for x in re.findall(NUMBER, m)), (
         f"the message does not name the tolerance {tolerance!r}: {ranged}"
+    )
+
+
+def test_rk4_ignores_the_hosts_tolerance(fmu_path):
+    """rk4 has no tolerance: a host that always passes one (even an absurd 0.5) is not refused,
+    and the run is the one without it, to the bit."""
+    with_tol, raised, messages = logged_run(fmu_path, start_values(RK4), 0.5)
+    assert raised is None, f"rk4 with relative_tolerance = 0.5: {raised}; messages {messages}"
+    without, raised, messages = logged_run(fmu_path, start_values(RK4), None)
+    assert raised is None, f"rk4 without a tolerance: {raised}; messages {messages}"
+    assert np.array_equal(with_tol["housing.x"], without["housing.x"]), (
+        "rk4's result depends on the host's tolerance: largest difference "
+        f"{np.max(np.abs(with_tol['housing.x'] - without['housing.x']))}"
     )
 
 
