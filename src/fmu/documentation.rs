@@ -83,9 +83,17 @@ International Conference on Automation and Computing (ICAC 2015)</i>, IEEE, 2015
 balls are massless, equally spaced, roll without slip and carry the cage angle; lubricant damping,
 centrifugal ball forces and gyroscopic moments are not modelled (the paper's assumptions). A
 defect is a zone on one race in which a ball loses contact depth <i>&Delta;</i>. The FMU integrates
-the equations of motion with a fixed-step fourth-order Runge&ndash;Kutta method (step
-<code>solver.step</code>, 6&nbsp;&micro;s as in the paper); the last internal step before a
-communication point is shortened so the solver never passes it.</p>
+the equations of motion by default (<code>solver.method</code> = 2) with the Dormand&ndash;Prince
+5(4) pair under error control at <code>solver.tolerance</code> (1e-4; the tolerance of
+<code>fmi2SetupExperiment</code> replaces it when the host defines one), stepping exactly onto every
+ball's entry into and exit from the defect zone (known in advance from the cage and shaft angles)
+and onto every contact onset and loss (found by root finding on the ball's deflection); or
+(<code>solver.method</code> = 1) with the paper's fixed-step fourth-order Runge&ndash;Kutta method
+(step <code>solver.step</code>, 6&nbsp;&micro;s). Either way the solver keeps its own step
+sequence across communication points, so the result does not depend on the host's communication
+step; the outputs at a communication point come from the step that crosses it (the continuous
+extension of order 4, or one short RK4 step). Only a change of an input restarts the solver at the
+communication point where it is made.</p>
 <p>Equation numbers below are the paper's. Symbols: <i>D</i> ball diameter, <i>d<sub>m</sub></i>
 pitch diameter, <i>d<sub>i</sub></i>, <i>d<sub>o</sub></i> inner and outer race (groove bottom)
 diameters, <i>P<sub>d</sub></i> diametral clearance, <i>&omega;<sub>s</sub></i> shaft speed,
@@ -221,10 +229,12 @@ and equals eq. (5) at constant speed.</dd>
 
 <dt><b>Rectangular defect profile.</b> The full depth <i>&Delta;</i> applies across the whole zone,
 as in the paper.</dt>
-<dd class="why">Consequence: the load on a ball jumps when it enters or leaves the zone. A
-fixed-step integrator sees the jump at the first step after the edge, so results (impulse timing and
-height, spectra at high frequency) depend on <code>solver.step</code> unless the integrator stops
-at the zone edges. Check sensitivity by halving the step.</dd>
+<dd class="why">Consequence: the load on a ball jumps when it enters or leaves the zone. The
+default dopri5 steps exactly onto the zone edges, so no step straddles a jump; the rk4 method sees
+the jump at the first stage after the edge, so its results (impulse timing and height, spectra at
+high frequency) depend on <code>solver.step</code> and converge only at first order (on the
+paper's large defects RK4 at 6&nbsp;&micro;s is 1.2&ndash;1.4&nbsp;% off the converged housing
+acceleration, dopri5 at its default tolerance 0.07&nbsp;%).</dd>
 
 <dt><b>Initial state.</b> By default the paper's zero displacements and velocities.</dt>
 <dd class="why">This reproduces the paper (a start transient follows); <code>init.equilibrium</code>
