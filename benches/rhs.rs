@@ -55,7 +55,9 @@ fn steps_per_interval(sim: &Simulator) -> f64 {
     let mut s = sim.clone();
     let mut steps = 0;
     for k in 1..=1000 {
-        steps += s.advance_to(0.05 + k as f64 * 1e-4).expect("finite solution");
+        steps += s
+            .advance_to(0.05 + k as f64 * 1e-4)
+            .expect("finite solution");
     }
     steps as f64 / 1000.0
 }

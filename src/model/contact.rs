@@ -210,7 +210,11 @@ impl BearingModel {
         let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
         self.contact_with(dx, dy, cage_angle, shaft_angle, |b| {
             if b.deflection > 0.0 {
-                let kb = n * self.k * b.deflection.powf(n - 1.0);
+                let kb = if self.three_halves {
+                    1.5 * self.k * b.deflection.sqrt()
+                } else {
+                    n * self.k * b.deflection.powf(n - 1.0)
+                };
                 kxx += kb * b.cos * b.cos;
                 kxy += kb * b.cos * b.sin;
                 kyy += kb * b.sin * b.sin;

@@ -1,6 +1,7 @@
-//! Writing a result as CSV while it is computed: the size is stated on stderr before anything is
-//! written (measured on the first rows), an absurd size is refused unless asked for, and SIGINT
-//! or SIGTERM stop the run at the next row.
+//! Writing a result as CSV (or, for a `.parquet` file, as Parquet: [`crate::parquet_out`]) while
+//! it is computed: the size is stated on stderr before anything is written (measured on the first
+//! rows), an absurd size is refused unless asked for, and SIGINT or SIGTERM stop the run at the
+//! next row.
 //!
 //! The first [`SAMPLE_ROWS`] rows are kept in memory; their longest line times the number of
 //! rows (plus the header) is the estimate. The rows of a run that starts at rest are shorter at
@@ -9,6 +10,7 @@
 use crate::error::{CliError, Result};
 use crate::interrupt::Interrupt;
 use crate::output::{free_space, OutSpec, Output};
+use crate::parquet_out::ParquetStream;
 
 /// Rows measured before the size is stated.
 pub const SAMPLE_ROWS: usize = 100;
@@ -55,6 +57,10 @@ pub struct CsvStream {
     rows: usize,
     quiet: bool,
     interrupt: Interrupt,
+    /// The column names (time first), for a Parquet schema.
+    names: Vec<String>,
+    /// The Parquet writer, once open (a `.parquet` file).
+    parquet: Option<ParquetStream>,
 }
 
 impl CsvStream {
@@ -87,6 +93,51 @@ impl CsvStream {
             rows: 0,
             quiet,
             interrupt,
+            names: std::iter::once("time".to_owned())
+                .chain(names.iter().cloned())
+                .collect(),
+            parquet: None,
+        }
+    }
+
+    /// Whether the result goes to a Parquet file (by its extension).
+    pub fn is_parquet(&self) -> bool {
+        self.spec.is_parquet()
+    }
+
+    /// Appends one row of numbers (time first): formatted as CSV, or into the Parquet columns.
+    /// Integer and Boolean outputs are whole f64 values either way.
+    pub fn values(&mut self, values: &[f64]) -> Result<()> {
+        if !self.is_parquet() {
+            return self.row(|line| {
+                for (i, x) in values.iter().enumerate() {
+                    if i > 0 {
+                        line.push(b',');
+                    }
+                    push_number(line, *x);
+                }
+            });
+        }
+        self.check_interrupt()?;
+        if self.parquet.is_none() {
+            self.decide()?;
+        }
+        self.rows += 1;
+        self.parquet
+            .as_mut()
+            .expect("decide opened the Parquet writer")
+            .row(values)
+    }
+
+    fn check_interrupt(&self) -> Result<()> {
+        match self.interrupt.received() {
+            Some(signal) => Err(CliError::Interrupted {
+                signal,
+                target: self.spec.describe(),
+                file: self.spec.is_file(),
+                earlier: self.spec.replaces_a_file(),
+            }),
+            None => Ok(()),
         }
     }
 
@@ -103,14 +154,8 @@ impl CsvStream {
     /// Appends one row, formatted by `fill` (without the line break). Stops with
     /// [`CliError::Interrupted`] once SIGINT or SIGTERM has arrived.
     pub fn row(&mut self, fill: impl FnOnce(&mut Vec<u8>)) -> Result<()> {
-        if let Some(signal) = self.interrupt.received() {
-            return Err(CliError::Interrupted {
-                signal,
-                target: self.spec.describe(),
-                file: self.spec.is_file(),
-                earlier: self.spec.replaces_a_file(),
-            });
-        }
+        debug_assert!(!self.is_parquet(), "a Parquet result takes values()");
+        self.check_interrupt()?;
         self.line.clear();
         fill(&mut self.line);
         self.line.push(b'\n');
@@ -131,6 +176,10 @@ impl CsvStream {
 
     /// The estimated size in bytes.
     fn estimate(&self) -> u64 {
+        if self.is_parquet() {
+            // 8 bytes a value, plus the footer and page headers.
+            return 8 * (self.columns * self.rows_total) as u64 + 4096;
+        }
         if self.sampled >= self.rows_total {
             return self.pending.len() as u64;
         }
@@ -140,10 +189,12 @@ impl CsvStream {
     /// States the size, applies the limits and opens the output.
     fn decide(&mut self) -> Result<()> {
         let estimate = self.estimate();
-        let exact = self.sampled >= self.rows_total;
+        let exact = self.sampled >= self.rows_total && !self.is_parquet();
         if !self.quiet {
             let how = if exact {
                 String::new()
+            } else if self.is_parquet() {
+                " (Parquet, 8 bytes a value)".to_owned()
             } else {
                 format!(
                     " (up to {} bytes per row in the first {})",
@@ -184,6 +235,10 @@ impl CsvStream {
             }
         }
         let mut out = self.spec.open()?;
+        if self.is_parquet() {
+            self.parquet = Some(ParquetStream::new(out, &self.names, self.spec.describe())?);
+            return Ok(());
+        }
         out.write_all(&self.pending)?;
         self.pending = Vec::new();
         self.out = Some(out);
@@ -212,6 +267,16 @@ impl CsvStream {
 
     /// Writes what is left and moves the file into place; returns the name written.
     pub fn finish(mut self) -> Result<String> {
+        if self.is_parquet() {
+            if self.parquet.is_none() {
+                self.decide()?;
+            }
+            let p = self
+                .parquet
+                .take()
+                .expect("decide opened the Parquet writer");
+            return p.finish()?.commit();
+        }
         if self.out.is_none() {
             self.rows_total = self.sampled;
             self.decide()?;

@@ -84,6 +84,10 @@ pub enum CliError {
     #[error("coupling study: {0}")]
     Coupling(#[from] bearing_cli::coupling::StudyError),
 
+    /// Writing the Parquet result failed.
+    #[error("cannot write the Parquet file {target}: {message}")]
+    Parquet { target: String, message: String },
+
     #[error("solver study: {0}")]
     Solvers(#[from] bearing_cli::solvers::StudyError),
 
@@ -189,6 +193,7 @@ impl CliError {
             | CliError::System(_)
             | CliError::Coupling(_)
             | CliError::Solvers(_)
+            | CliError::Parquet { .. }
             | CliError::Failed(_) => EXIT_FAILURE,
         }
     }

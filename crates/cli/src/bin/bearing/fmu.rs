@@ -15,7 +15,7 @@ use fmi::package::{PackageError, PackageOptions, PackageReport, PackageSpec, Pla
 
 use crate::args::{FmuArgs, OutputArgs, PackageArgs, PackageModel, RunFmuArgs, SetArgs};
 use crate::config;
-use crate::csv::{push_number, CsvStream};
+use crate::csv::CsvStream;
 use crate::error::{CliError, Result};
 use crate::experiment::{self, nominal};
 use crate::native;
@@ -216,14 +216,7 @@ impl RowSink for CsvSink {
     fn row(&mut self, row: &[f64]) -> ControlFlow<()> {
         self.describe.row(row);
         let csv = self.csv.as_mut().expect("start comes first");
-        let result = csv.row(|line| {
-            for (i, x) in row.iter().enumerate() {
-                if i > 0 {
-                    line.push(b',');
-                }
-                push_number(line, *x);
-            }
-        });
+        let result = csv.values(row);
         match result {
             Ok(()) => ControlFlow::Continue(()),
             Err(e) => {

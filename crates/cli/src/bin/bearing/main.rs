@@ -40,6 +40,7 @@ mod fmu;
 mod interrupt;
 mod native;
 mod output;
+mod parquet_out;
 mod plot;
 mod profile;
 mod select;

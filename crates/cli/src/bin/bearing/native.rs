@@ -18,7 +18,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::args::SimulateArgs;
 use crate::config;
-use crate::csv::{push_number, CsvStream};
+use crate::csv::CsvStream;
 use crate::error::{from_sim_new, CliError, Result};
 use crate::experiment::{self, nominal};
 use crate::output::OutSpec;
@@ -101,19 +101,21 @@ pub fn selected_outputs(requested: &[String]) -> Result<Vec<&'static Variable>> 
 
 /// Writes one row: the time and each output, Reals by `{}` (shortest round-trip text),
 /// Integers as integers and Booleans as 0/1 (the same text the importer writes for them).
-fn fill_row(line: &mut Vec<u8>, t: f64, sim: &Simulator, outputs: &[&Variable]) {
-    use std::io::Write;
+/// The row at `t`: time, then each output as a number (Integers and Booleans as whole values,
+/// which the CSV prints without a fraction).
+fn fill_row(row: &mut Vec<f64>, t: f64, sim: &Simulator, outputs: &[&Variable]) {
     let view = OutputView::of(sim);
-    push_number(line, t);
+    row.clear();
+    row.push(t);
     for v in outputs {
-        let _ = match read_computed(&view, v.key) {
-            Some(Value::Real(x)) => write!(line, ",{x}"),
-            Some(Value::Integer(n)) => write!(line, ",{n}"),
-            Some(Value::Boolean(b)) => write!(line, ",{}", u8::from(b)),
+        row.push(match read_computed(&view, v.key) {
+            Some(Value::Real(x)) => x,
+            Some(Value::Integer(n)) => f64::from(n),
+            Some(Value::Boolean(b)) => f64::from(u8::from(b)),
             Some(Value::String(_)) | None => {
                 unreachable!("every output row is a readable number: {}", v.name)
             }
-        };
+        });
     }
 }
 
@@ -251,6 +253,7 @@ pub fn run(args: &SimulateArgs) -> Result<Summary> {
         crate::interrupt::Interrupt::install(),
     );
 
+    let mut row = Vec::with_capacity(outputs.len() + 1);
     let started = Instant::now();
     let bar = progress_bar(grid.steps, !args.no_progress);
     let mut rk4_steps = 0;
@@ -258,8 +261,8 @@ pub fn run(args: &SimulateArgs) -> Result<Summary> {
     let tick = (grid.steps / 200).max(1);
     for n in 0..grid.steps {
         let (t, h) = (grid.point(n), grid.step(n));
-        csv.row(|line| fill_row(line, t, &sim, &outputs))
-            .inspect_err(|_| bar.abandon())?;
+        fill_row(&mut row, t, &sim, &outputs);
+        csv.values(&row).inspect_err(|_| bar.abandon())?;
         if let Some(p) = &profile {
             apply_inputs(&mut scenario, p, t)?;
             sim.set_inputs(scenario.inputs).map_err(from_sim_new)?;
@@ -283,7 +286,8 @@ pub fn run(args: &SimulateArgs) -> Result<Summary> {
         }
     }
     let t_end = grid.point(grid.steps);
-    csv.row(|line| fill_row(line, t_end, &sim, &outputs))?;
+    fill_row(&mut row, t_end, &sim, &outputs);
+    csv.values(&row)?;
     bar.finish_and_clear();
     let rows = csv.rows();
     let given = csv.spec().describe();

@@ -200,6 +200,12 @@ impl OutSpec {
         }
     }
 
+    /// Whether the result is a Parquet file: a file (not standard output, a device or a FIFO)
+    /// whose name ends in `.parquet`.
+    pub fn is_parquet(&self) -> bool {
+        self.is_file() && self.given.to_ascii_lowercase().ends_with(".parquet")
+    }
+
     /// The name for messages: `standard output` or the path as given.
     pub fn describe(&self) -> String {
         match self.target {

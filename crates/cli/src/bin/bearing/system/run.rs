@@ -43,7 +43,7 @@ use thiserror::Error;
 
 use super::model::{self, Algorithm, Causality, Resolved, VarType};
 use super::{fmu, SystemError};
-use crate::csv::{push_number, CsvStream};
+use crate::csv::CsvStream;
 use crate::error::{CliError, Result};
 use crate::experiment::nominal;
 use crate::interrupt::Interrupt;
@@ -552,14 +552,12 @@ pub fn run(a: &RunArgs) -> Result<RunSummary> {
         Interrupt::install(),
     );
     let mut values = vec![0.0; columns.len()];
-    let write_row = |csv: &mut CsvStream, t: f64, values: &[f64]| {
-        csv.row(|line| {
-            push_number(line, t);
-            for x in values {
-                line.push(b',');
-                push_number(line, *x);
-            }
-        })
+    let mut row = Vec::with_capacity(columns.len() + 1);
+    let mut write_row = |csv: &mut CsvStream, t: f64, values: &[f64]| {
+        row.clear();
+        row.push(t);
+        row.extend_from_slice(values);
+        csv.values(&row)
     };
     let (mut passes, mut substeps) = (0, 0);
     for k in 0..=steps {
