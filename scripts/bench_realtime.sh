@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Whole-process real-time factors of the packaged bearing FMU on the paper's large outer defect
 # (defect.kind = outer, defect.width = 2 mm at 0 degrees; 6206, 1500 rpm, 1000 N, from rest),
-# RK4 at 6 us (solver.step), an output row every 1e-4 s (10 kHz), written to a CSV file:
+# an output row every 1e-4 s (10 kHz) with every output, for each solver: rk4 at 6 us (the
+# paper's method, solver.method = 1) and dopri5 (the default, solver.method = 2):
 #
 #   (a) `bearing run-fmu`, the project's Rust FMI importer, for 1 s and 10 s simulated (so the
-#       scaling with simulated time shows): process start, unzipping and loading the FMU,
-#       integration, every output at every communication point, the CSV and its JSON sidecar;
+#       scaling with simulated time shows), writing CSV and Parquet (`--out FILE.parquet`):
+#       process start, unzipping and loading the FMU, integration, every output at every
+#       communication point, the file and its JSON sidecar;
 #   (b) the same through fmpy, `fmpy.simulate_fmu` + `fmpy.util.write_csv` in a fresh Python
 #       process (interpreter start and imports included), for 1 s simulated.
 #
@@ -62,17 +64,21 @@ trap 'rm -rf "$WORK"' EXIT
 
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
 
-# The command line of one run, quoted for bash -c.
+# solver.method codes: rk4 = 1, dopri5 = 2.
+method_code() { if [ "$1" = rk4 ]; then echo 1; else echo 2; fi; }
+
+# The command line of one run (method, extension, stop time), quoted for bash -c.
 cmd_run_fmu() {
-    printf '%q run-fmu %q --set defect.kind=outer --set defect.width=2e-3 --set defect.angle=0 --set solver.step=6e-6 --stop-time %s --output-interval 1e-4 --out %q' \
-        "$BEARING" "$FMU" "$1" "$WORK/rust_$1.csv"
+    printf '%q run-fmu %q --set defect.kind=outer --set defect.width=2e-3 --set defect.angle=0 --set solver.method=%s --set solver.step=6e-6 --stop-time %s --output-interval 1e-4 --out %q' \
+        "$BEARING" "$FMU" "$1" "$3" "$WORK/rust_$1_$3.$2"
 }
 FMPY_SNIPPET='import sys, fmpy, fmpy.util
 r = fmpy.simulate_fmu(sys.argv[1], fmi_type="CoSimulation", stop_time=float(sys.argv[2]), output_interval=1e-4,
-                      start_values={"defect.kind": 2, "defect.width": 2e-3, "defect.angle": 0.0, "solver.step": 6e-6})
+                      start_values={"defect.kind": 2, "defect.width": 2e-3, "defect.angle": 0.0,
+                                    "solver.method": int(sys.argv[4]), "solver.step": 6e-6})
 fmpy.util.write_csv(sys.argv[3], r)'
 cmd_fmpy() {
-    printf '%q -c %q %q %s %q' "$BENCH_VENV/bin/python" "$FMPY_SNIPPET" "$FMU" "$1" "$WORK/fmpy_$1.csv"
+    printf '%q -c %q %q %s %q %s' "$BENCH_VENV/bin/python" "$FMPY_SNIPPET" "$FMU" "$2" "$WORK/fmpy_$1_$2.csv" "$(method_code "$1")"
 }
 
 # "<wall s> <max RSS KB>" of one run: wall from date's nanoseconds, RSS from /usr/bin/time.
@@ -114,47 +120,53 @@ print("%.4f %.4f %.4f 0" % (r["median"], r["min"], r["max"]))' "$WORK/h_$tag.jso
 
 rows=()
 row() {
-    local importer="$1" stop="$2" csv="$3" median min max rss lines size
-    read -r median min max rss <<<"$4"
-    lines="$(($(wc -l <"$csv") - 1))"
-    size="$(du -h "$csv" | cut -f1)"
-    rows+=("$(awk -v i="$importer" -v s="$stop" -v n="$lines" -v sz="$size" -v med="$median" -v lo="$min" -v hi="$max" -v r="$rss" '
+    local importer="$1" method="$2" stop="$3" file="$4" median min max rss size format
+    read -r median min max rss <<<"$5"
+    size="$(du -h "$file" | cut -f1)"
+    format="${file##*.}"
+    rows+=("$(awk -v i="$importer" -v m="$method" -v s="$stop" -v f="$format" -v sz="$size" -v med="$median" -v lo="$min" -v hi="$max" -v r="$rss" '
         BEGIN {
             rs = (r > 0) ? sprintf("%.0f MB", r / 1024) : "-"
-            printf "| %s | %s s | %d | %s | %.3f s | %.3f-%.3f s | %.1f | %s |", i, s, n, sz, med, lo, hi, s / med, rs
+            printf "| %s | %s | %s s | %s, %s | %.3f s | %.3f-%.3f s | %.1f | %s |", i, m, s, f, sz, med, lo, hi, s / med, rs
         }')")
 }
 
 timer="date + /usr/bin/time"
 command -v hyperfine >/dev/null 2>&1 && timer="hyperfine $(hyperfine --version | cut -d' ' -f2)"
-for stop in $STOP_TIMES; do
-    echo "timing bearing run-fmu, $stop s simulated ($RUNS runs) ..." >&2
-    # An assignment, so that a failed run stops the script (set -e) instead of making an empty row.
-    result="$(measure "$(cmd_run_fmu "$stop")" "rust_$stop")"
-    row "Rust importer (\`bearing run-fmu\`)" "$stop" "$WORK/rust_$stop.csv" "$result"
+for method in rk4 dopri5; do
+    for ext in csv parquet; do
+        for stop in $STOP_TIMES; do
+            echo "timing bearing run-fmu, $method, $ext, $stop s simulated ($RUNS runs) ..." >&2
+            # An assignment, so that a failed run stops the script (set -e) instead of an empty row.
+            result="$(measure "$(cmd_run_fmu "$method" "$ext" "$stop")" "rust_${method}_${ext}_$stop")"
+            row "Rust importer (\`bearing run-fmu\`)" "$method" "$stop" "$WORK/rust_${method}_$stop.$ext" "$result"
+        done
+    done
 done
 [ -n "$FMPY_STOP_TIMES" ] && fmpy_version="$("$BENCH_VENV/bin/python" -c 'import fmpy; print(fmpy.__version__)')"
-for stop in $FMPY_STOP_TIMES; do
-    echo "timing fmpy.simulate_fmu + write_csv, $stop s simulated ($RUNS runs) ..." >&2
-    result="$(measure "$(cmd_fmpy "$stop")" "fmpy_$stop")"
-    row "fmpy $fmpy_version (\`simulate_fmu\` + \`write_csv\`)" "$stop" "$WORK/fmpy_$stop.csv" "$result"
+for method in rk4 dopri5; do
+    for stop in $FMPY_STOP_TIMES; do
+        echo "timing fmpy.simulate_fmu + write_csv, $method, $stop s simulated ($RUNS runs) ..." >&2
+        result="$(measure "$(cmd_fmpy "$method" "$stop")" "fmpy_${method}_$stop")"
+        row "fmpy $fmpy_version (\`simulate_fmu\` + \`write_csv\`)" "$method" "$stop" "$WORK/fmpy_${method}_$stop.csv" "$result"
+    done
 done
 
 echo "Whole process, the packaged FMU on the paper's large outer defect (defect.kind = outer, width 2 mm at 0 degrees),"
-echo "RK4 at 6 us, an output row every 1e-4 s written as CSV; $RUNS runs each after one warm-up run (timer: $timer)."
+echo "every output every 1e-4 s; rk4 at 6 us or dopri5 at its default tolerance; $RUNS runs each after one warm-up run (timer: $timer)."
 echo
-echo "| importer | simulated | rows | CSV | wall median | wall min-max | real-time factor | max RSS |"
+echo "| importer | solver | simulated | file | wall median | wall min-max | real-time factor | max RSS |"
 echo "|---|---|---|---|---|---|---|---|"
 printf '%s\n' "${rows[@]}"
 echo
-echo "Commands (FILE a temporary file):"
+echo "Commands (FILE a temporary file; M = 1 for rk4, 2 for dopri5):"
 echo
 echo '```'
 for stop in $STOP_TIMES; do
-    echo "bearing run-fmu $(basename "$FMU") --set defect.kind=outer --set defect.width=2e-3 --set defect.angle=0 --set solver.step=6e-6 --stop-time $stop --output-interval 1e-4 --out FILE.csv"
+    echo "bearing run-fmu $(basename "$FMU") --set defect.kind=outer --set defect.width=2e-3 --set defect.angle=0 --set solver.method=M --set solver.step=6e-6 --stop-time $stop --output-interval 1e-4 --out FILE.csv|FILE.parquet"
 done
 for stop in $FMPY_STOP_TIMES; do
-    echo "python -c '<snippet>' $(basename "$FMU") $stop FILE.csv   # snippet:"
+    echo "python -c '<snippet>' $(basename "$FMU") $stop FILE.csv M   # snippet:"
     sed 's/^/    /' <<<"$FMPY_SNIPPET"
 done
 echo '```'
