@@ -784,6 +784,21 @@ impl Harness<'_> {
         Ok(t)
     }
 
+    fn solver_method(&mut self) -> Result<i32, TestCaseError> {
+        let api = *self.inst.api();
+        let r = [vr("solver.method")];
+        let mut m = [0];
+        // SAFETY: live component, arrays of length 1.
+        let raw = unsafe { (api.fmi2GetInteger)(self.inst.raw(), r.as_ptr(), 1, m.as_mut_ptr()) };
+        self.check(
+            F::GetInteger,
+            "helper: fmi2GetInteger(solver.method)".into(),
+            raw,
+            OK,
+        )?;
+        Ok(m[0])
+    }
+
     fn solver_step(&mut self) -> Result<f64, TestCaseError> {
         let api = *self.inst.api();
         let r = [vr("solver.step")];
@@ -1231,9 +1246,16 @@ impl Harness<'_> {
                 // Would the FMU be asked for more work than this test affords?
                 let step = self.solver_step()?;
                 // Where the spacing of doubles near the end time exceeds a quarter of the
-                // internal step, `t + step` may round back to `t` somewhere in the step: the
-                // known hang (see the regression test below).
-                let coarse = 2.0 * f64::EPSILON * t.abs().max(end.abs()) * 4.0 > step;
+                // smallest internal step, `t + step` may round back to `t` somewhere in the
+                // step, which the FMU reports as an error (see the regression test below).
+                // dopri5 (the default) steps as short as it must to land on an event: 1e-9 s
+                // bounds its short steps here.
+                let smallest = if self.solver_method()? == 2 {
+                    1e-9
+                } else {
+                    step
+                };
+                let coarse = 2.0 * f64::EPSILON * t.abs().max(end.abs()) * 4.0 > smallest;
                 if coarse && end > t {
                     self.stats.skipped_known_hang += 1;
                     self.trace.push(format!(

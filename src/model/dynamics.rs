@@ -121,6 +121,12 @@ impl BearingModel {
                 self.contact_in_zones_trig(dx, dy, y[THETA_C], cage_trig, y[THETA_S], zones, |_| {})
             }
         };
+        (self.derivatives_with_force(y, u, f), f)
+    }
+
+    /// dy/dt for a ball force `f` on the housing already evaluated in state `y` (eqs. 14-17).
+    #[inline(always)]
+    pub fn derivatives_with_force(&self, y: &State, u: &Inputs, f: ContactForce) -> State {
         let p = &self.params;
         let mut d = State::zeros();
         d[XS] = y[VXS];
@@ -143,7 +149,7 @@ impl BearingModel {
         }
         d[THETA_S] = u.speed;
         d[THETA_C] = self.cage_ratio * u.speed; // eq. (6)
-        (d, f)
+        d
     }
 
     /// Replaces the motion of prescribed bodies by the inputs' (at a communication point).

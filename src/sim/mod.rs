@@ -9,6 +9,7 @@ mod trajectory;
 pub use system::PathTerms;
 pub use trajectory::{SolverPoint, DOPRI5_MAX_STEP, FIRST_STAGE_LEN};
 
+use crate::model::contact::BallContact;
 use crate::model::dynamics::{State, THETA_C, THETA_S, VXH, VXS, VYH, VYS, XH, XS, YH, YS};
 use crate::model::limits::{ContactLimits, STATIC_CAPACITY_PRESSURE};
 use crate::model::{
@@ -422,7 +423,23 @@ impl Simulator {
 
     /// Restores the trajectory (from a saved state), after checking it.
     pub fn set_solver_point(&mut self, point: SolverPoint, restart: bool) -> Result<(), SimError> {
-        point.check(self.time).map_err(SimError::SolverPoint)?;
+        let max_gap = match self.settings.method {
+            SolverMethod::Rk4 => self.settings.step,
+            SolverMethod::Dopri5 => DOPRI5_MAX_STEP,
+        };
+        point
+            .check(self.time, max_gap)
+            .map_err(SimError::SolverPoint)?;
+        if self.settings.method == SolverMethod::Rk4 {
+            // On its own grid: origin + index h is the point's time (to rounding).
+            let grid = point.origin + point.index as f64 * self.settings.step;
+            if (grid - point.time).abs() > 1e-6 * self.settings.step + 1e-12 * point.time.abs() {
+                return Err(SimError::SolverPoint(format!(
+                    "RK4 grid point {} s (origin {} s + {} steps) is not the solver time {} s",
+                    grid, point.origin, point.index, point.time
+                )));
+            }
+        }
         check_plausible(&point.state, point.time)?;
         self.point = point;
         self.restart = restart;
@@ -513,6 +530,9 @@ impl Simulator {
             step: Cell::new(StageShared::at(start.state[THETA_C], start.state[THETA_S])),
         };
         let limit_sq = self.implausible_offset_sq;
+        // The kept step is a cache: taken here (not copied), lost on an error, which costs a
+        // step again and changes nothing else.
+        let mut lookahead = self.lookahead.take();
         let this = &*self;
         let plausible = |t: f64, y: &Solved| {
             if offset_sq_solved(y) > limit_sq {
@@ -521,7 +541,6 @@ impl Simulator {
                 Ok(())
             }
         };
-        let mut lookahead = self.lookahead.clone();
         let interval = match events {
             None => trajectory::integrate::<SimError, _>(
                 &system,
@@ -630,8 +649,13 @@ impl Simulator {
     /// The outputs now, the accelerations from the equations of motion (and their means over
     /// the last interval).
     pub fn outputs(&self) -> Outputs {
+        self.outputs_with(|_| {})
+    }
+
+    /// [`Self::outputs`], showing every ball's contact to `each` on the way: one evaluation of
+    /// the contacts for everything a host reads at a communication point.
+    pub fn outputs_with(&self, mut each: impl FnMut(&BallContact)) -> Outputs {
         let y = self.state;
-        let d = self.model.derivatives(&y, &self.inputs);
         let mut q_max = 0.0_f64;
         let mut n_loaded = 0;
         let mut engaged = false;
@@ -641,7 +665,9 @@ impl Simulator {
                     q_max = q_max.max(b.load);
                     n_loaded += usize::from(b.load > 0.0);
                     engaged |= b.in_defect;
+                    each(b);
                 });
+        let d = self.model.derivatives_with_force(&y, &self.inputs, f);
         let mean = |v: usize, start: usize, now: f64| match self.step_start {
             Some(s) => (y[v] - s.velocities[start]) / s.length,
             None => now,

@@ -79,8 +79,10 @@ impl SolverPoint {
         }
     }
 
-    /// Checks a restored point: finite, not after `now`, a positive step.
-    pub fn check(&self, now: f64) -> Result<(), String> {
+    /// Checks a restored point: finite, at most one solver step (`max_gap`) before `now` and
+    /// not after it (the trajectory never stops further back: a point far in the past would
+    /// make the next step integrate all the way from there), on its RK4 grid, a positive step.
+    pub fn check(&self, now: f64, max_gap: f64) -> Result<(), String> {
         let finite = self.time.is_finite()
             && self.state.iter().all(|v| v.is_finite())
             && self.origin.is_finite()
@@ -90,10 +92,18 @@ impl SolverPoint {
         if !finite {
             return Err("a non-finite value".into());
         }
-        if self.time > now + 1e-9 * now.abs().max(1.0) || self.origin > self.time {
+        let slack = 1e-9 * now.abs().max(1.0);
+        if self.time > now + slack || self.origin > self.time + slack {
             return Err(format!(
                 "solver time {} s after the communication point {now} s (or origin {} s after it)",
                 self.time, self.origin
+            ));
+        }
+        if now - self.time > max_gap * (1.0 + 1e-9) + slack {
+            return Err(format!(
+                "solver time {} s more than one step ({max_gap} s) before the communication \
+                 point {now} s",
+                self.time
             ));
         }
         let positive = |v: f64| v > 0.0 && v.is_finite();
@@ -302,6 +312,10 @@ where
             // previous interval (which needed it for its output) or is taken afresh (after a
             // restored state), and a restored instance continues bit for bit.
             loop {
+                if ep.t >= t_end {
+                    // Nothing to integrate (an empty interval, or one that rounds away).
+                    break (ep.y, ep.y);
+                }
                 {
                     let key = LookaheadKey::of(&ep, system);
                     if !lookahead.as_ref().is_some_and(|l| l.key == key) {

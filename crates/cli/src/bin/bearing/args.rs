@@ -75,10 +75,12 @@ pub struct SetArgs {
 /// Where the CSV goes and what it holds.
 #[derive(Debug, Args)]
 pub struct OutputArgs {
-    /// The CSV file to write, or `-` for standard output. A file is written to FILE.tmp and
-    /// renamed at the end (an earlier FILE is never lost; a read-only one is refused); a
-    /// symbolic link is written through; a device or FIFO is written directly.
-    #[arg(long, value_name = "FILE.csv")]
+    /// The CSV file to write, or `-` for standard output; a name ending in `.parquet` writes
+    /// Parquet instead (one DOUBLE column per output, no text formatting: for long runs at high
+    /// output rates). A file is written to FILE.tmp and renamed at the end (an earlier FILE is
+    /// never lost; a read-only one is refused); a symbolic link is written through; a device or
+    /// FIFO is written directly.
+    #[arg(long, value_name = "FILE.csv|FILE.parquet")]
     pub out: PathBuf,
 
     /// The output columns after `time`, comma-separated, `*` matching any text:
