@@ -14,13 +14,14 @@ on the shaft along +X, an outer-race defect 2 mm wide at 0 degrees (`defect.kind
 every 1e-4 s. On it, the script runs
 
   fmu         the packaged FMU through `fmpy.simulate_fmu` (co-simulation, output_interval
-              1e-4 s, the FMU's RK4 at its default `solver.step`, every output recorded, as a user
-              calls it); the FMU is extracted once beforehand, so unzipping is not timed;
+              1e-4 s, solver.method = rk4 at its default `solver.step`, every output recorded, as
+              a user calls it), and once more with its default solver (dopri5); the FMU is
+              extracted once beforehand, so unzipping is not timed;
   solve_ivp   the same equations in numpy (vectorised over the balls) integrated by
               `scipy.integrate.solve_ivp` (RK45 and LSODA by default) at rtol 1e-6;
   numba RK4   the same equations as an `@njit` right-hand side and a fixed-step RK4 at the FMU's
-              step (6 us), stepping to every output time the way the FMU does (full steps, the
-              last one before an output shortened to land on it); timed after a JIT warm-up,
+              step (6 us), stepping the way the FMU does (on its own grid from the start, each
+              output a short side step from the last grid point); timed after a JIT warm-up,
               and its cost per RK4 step in ns.
 
 Each is timed `--runs` times; the table gives the median wall time, the spread (min-max), the
@@ -78,7 +79,8 @@ DEFECT_NONE, DEFECT_OUTER, DEFECT_INNER = 1, 2, 3
 # order), about 1e-15 relative per step. 1e-6 leaves room for the contact to amplify it, and is
 # still far below what a small change of the equations or the stepping does: K rounded to 1.027e10
 # (the four digits physics.md quotes) gives 3e-5 in housing.x and 1.4e-3 in housing.ax over 0.1 s;
-# 17 equal steps per output interval instead of 16 of 6 us and one of 4 us give 2.7e-4 and 1.3e-2.
+# restarting the grid at every output time (16 steps of 6 us and one of 4 us, the FMU before it
+# kept its own grid) gives about 3e-5 and 1e-2.
 BOUNDS_RK4 = {"housing.x": 1e-6, "housing.ax": 1e-6}
 
 
@@ -393,21 +395,30 @@ def numba_functions():
 
     @njit(cache=False)
     def simulate(y0, p, times, h):
+        # As the FMU steps: RK4 on its own grid t0 + k h, whatever the output times; the value
+        # at an output time between grid points is one short step from the last grid point
+        # (not kept: the grid goes on from that point).
         out = np.empty((10, times.shape[0]))
         y = y0.copy()
         out[:, 0] = y
-        t = times[0]
-        for k in range(1, times.shape[0]):
-            t_end = times[k]
-            # Full steps of h; the last one before the output time shortened to land on it
-            # (a remainder within 1e-9 h of a full step is taken in one step, as the FMU does).
-            while t < t_end:
-                remaining = t_end - t
-                last = remaining <= h * (1.0 + 1e-9)
-                step = remaining if last else h
-                y = rk4_step(y, p, step)
-                t = t_end if last else t + step
-            out[:, k] = y
+        t0 = times[0]
+        k = 0
+        for i in range(1, times.shape[0]):
+            t_end = times[i]
+            landed = False
+            while True:
+                t_next = t0 + (k + 1) * h
+                if t_next > t_end + 1e-9 * h:
+                    break
+                y = rk4_step(y, p, t_next - (t0 + k * h))
+                k += 1
+                if t_next >= t_end - 1e-9 * h:
+                    landed = True
+                    break
+            if landed:
+                out[:, i] = y
+            else:
+                out[:, i] = rk4_step(y, p, t_end - (t0 + k * h))
         return out
 
     @njit(cache=False)
@@ -564,7 +575,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     info = machine()
     scenario = Scenario(
-        start_values={"defect.kind": DEFECT_OUTER, "defect.width": 2e-3, "defect.angle": 0.0},
+        # rk4 (solver.method = 1), the method the numba peer writes out; the FMU's default
+        # dopri5 is timed beside it.
+        start_values={"defect.kind": DEFECT_OUTER, "defect.width": 2e-3, "defect.angle": 0.0,
+                      "solver.method": 1},
         stop_time=args.stop_time,
         output_interval=args.output_interval,
     )
@@ -578,13 +592,20 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         # 1. The FMU through fmpy.
         print("timing fmpy.simulate_fmu ...", file=sys.stderr)
-        fmu_t = Timing("FMU (fmpy)", f"`fmpy.simulate_fmu`, co-simulation, its RK4 at {step * 1e6:g} us, all outputs recorded")
+        fmu_t = Timing("FMU (fmpy)", f"`fmpy.simulate_fmu`, co-simulation, solver.method = rk4 at {step * 1e6:g} us, all outputs recorded")
         fmu_t.walls, fmu_result = time_runs(lambda: run_fmu(fmu_dir, scenario), args.runs)
+        default = Scenario(
+            start_values={k: v for k, v in scenario.start_values.items() if k != "solver.method"},
+            stop_time=scenario.stop_time,
+            output_interval=scenario.output_interval,
+        )
+        dp_t = Timing("FMU (fmpy), default", "`fmpy.simulate_fmu`, the FMU's default solver (dopri5), all outputs recorded")
+        dp_t.walls, dp_result = time_runs(lambda: run_fmu(fmu_dir, default), args.runs)
     if len(fmu_result) != len(times) or not np.allclose(fmu_result["time"], times, rtol=0, atol=1e-12):
         print("error: the FMU's output times are not the expected grid", file=sys.stderr)
         return 1
 
-    timings: list[Timing] = [fmu_t]
+    timings: list[Timing] = [fmu_t, dp_t]
     comparisons: dict[str, Comparison] = {}
 
     # 2. numba RK4 (first: its quarter-step run also gives the RK4 error estimate used for solve_ivp).
@@ -607,6 +628,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     y_fine = simulate(y0, params, times, step / 4.0)
     rk4_error = {"housing.x": relative_rms(y_nb[XH], y_fine[XH]),
                  "housing.ax": relative_rms(housing_accel(params, y_nb), housing_accel(params, y_fine))}
+    dp_t.notes = (f"its housing.x differs by {relative_rms(dp_result['housing.x'], y_fine[XH]):.1e} from the numba "
+                  f"RK4 at a quarter of the FMU's step (RK4 at the FMU's step: by {rk4_error['housing.x']:.1e})")
 
     # 3. solve_ivp.
     ivp_bounds = ivp_bound(rk4_error, args.rtol)

@@ -96,7 +96,7 @@ impl Setting {
 
     pub fn label(&self) -> String {
         match *self {
-            Setting::Rk4(h) => format!("rk4 h = {} us", h * 1e6),
+            Setting::Rk4(h) => format!("rk4 h = {} us", (h * 1e15).round() / 1e9),
             Setting::Dopri5(t) => format!("dopri5 tol = {t:e}"),
         }
     }

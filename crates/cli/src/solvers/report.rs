@@ -193,6 +193,11 @@ pub fn run_study(
     Ok(outcome)
 }
 
+/// A step in microseconds for text: 0.05, not 0.049999999999999996.
+fn micro(h: f64) -> f64 {
+    (h * 1e6 * 1e9).round() / 1e9
+}
+
 fn csv(o: &StudyOutcome) -> String {
     let mut s = String::from(
         "case,method,value,wall_s,wall_min_s,wall_max_s,steps,realtime_factor,acceleration_rms_error,h1_error,h2_error,h3_error,failure\n",
@@ -298,7 +303,7 @@ fn markdown(o: &StudyOutcome) -> String {
                 s,
                 "Check of the reference: RK4 at {} us differs from it by {:.2e} (RMS of housing.ax) \
                  and {:.2e} (largest harmonic).",
-                h * 1e6,
+                micro(*h),
                 e.acceleration_rms,
                 e.harmonic_max()
             );
