@@ -17,13 +17,21 @@ fn smooth() -> Scenario {
     s
 }
 
-fn housing_x_at(s: &Scenario, stop: f64, h: f64) -> State {
+/// The state at `stop` with `method` at RK4 step or dopri5 tolerance `setting`.
+fn state_after(s: &Scenario, stop: f64, method: SolverMethod, setting: f64) -> State {
     let mut s = *s;
-    s.settings.method = SolverMethod::Rk4;
-    s.settings.step = h;
+    s.settings.method = method;
+    match method {
+        SolverMethod::Rk4 => s.settings.step = setting,
+        SolverMethod::Dopri5 => s.settings.tolerance = setting,
+    }
     let mut sim = Simulator::new(&s, 0.0).unwrap();
     sim.advance_to(stop).unwrap();
     *sim.state()
+}
+
+fn housing_x_at(s: &Scenario, stop: f64, h: f64) -> State {
+    state_after(s, stop, SolverMethod::Rk4, h)
 }
 
 #[test]
@@ -67,12 +75,7 @@ fn energy_is_conserved_without_damping_speed_or_load() {
 }
 
 fn state_at_tolerance(s: &Scenario, stop: f64, tol: f64) -> State {
-    let mut s = *s;
-    s.settings.method = SolverMethod::Dopri5;
-    s.settings.tolerance = tol;
-    let mut sim = Simulator::new(&s, 0.0).unwrap();
-    sim.advance_to(stop).unwrap();
-    *sim.state()
+    state_after(s, stop, SolverMethod::Dopri5, tol)
 }
 
 /// On the smooth case the error of dopri5 falls in proportion to its tolerance (the controller

@@ -171,22 +171,11 @@ impl<const N: usize> Integrator<N> for Dopri5 {
 
 #[cfg(test)]
 mod tests {
-    use super::super::advance;
+    use super::super::test_problems::{oscillator_error_at_one, Oscillator};
     use super::*;
 
-    /// y'' = -y.
-    struct Oscillator;
-    impl OdeSystem<2> for Oscillator {
-        fn rhs(&self, _t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
-            SVector::<f64, 2>::new(y[1], -y[0])
-        }
-    }
-
     fn error_at_one(h: f64) -> f64 {
-        let mut t = 0.0;
-        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
-        advance(&Dopri5, &Oscillator, &mut t, &mut y, 1.0, h).unwrap();
-        (y[0] - 1f64.cos()).abs()
+        oscillator_error_at_one(&Dopri5, h)
     }
 
     #[test]

@@ -9,6 +9,8 @@ pub mod dopri5;
 pub mod events;
 pub mod hermite;
 pub mod rk4;
+#[cfg(test)]
+mod test_problems;
 
 pub use dopri5::Dopri5;
 pub use events::{advance_events, EventLimits, EventPoint, EventStats, EventSystem, StepEnds};

@@ -29,22 +29,11 @@ impl<const N: usize> Integrator<N> for Rk4 {
 #[cfg(test)]
 mod tests {
     use super::super::advance;
+    use super::super::test_problems::{oscillator_error_at_one, Oscillator};
     use super::*;
 
-    /// y'' = -y: a test problem with a known solution.
-    struct Oscillator;
-    impl OdeSystem<2> for Oscillator {
-        fn rhs(&self, _t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
-            SVector::<f64, 2>::new(y[1], -y[0])
-        }
-    }
-
     fn error_at_one(h: f64) -> f64 {
-        let mut t = 0.0;
-        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
-        advance(&Rk4, &Oscillator, &mut t, &mut y, 1.0, h).unwrap();
-        assert_eq!(t, 1.0);
-        (y[0] - 1f64.cos()).abs()
+        oscillator_error_at_one(&Rk4, h)
     }
 
     #[test]
