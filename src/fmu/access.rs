@@ -15,7 +15,7 @@ pub use fmi::Value;
 use super::variables::{Causality, DisplayUnitDef, Quantity, VarType, Variable, N_MAX, UNITS};
 use super::BearingFmu;
 use crate::model::{Coupling, DefectKind};
-use crate::sim::{ForceIntegrals, Outputs, Scenario, Simulator};
+use crate::sim::{ForceIntegrals, Outputs, Scenario, Simulator, SolverMethod};
 
 /// Generates the accessors of the Real parameters and inputs: one list of (quantity, field path).
 macro_rules! real_fields {
@@ -58,6 +58,7 @@ real_fields! {
     DefectDepth => [params.defect.depth]
     CagePhase => [params.cage_phase]
     SolverStep => [settings.step]
+    SolverTolerance => [settings.tolerance]
     ShaftSpeed => [inputs.speed]
     ShaftXIn => [inputs.shaft_motion.x]
     ShaftYIn => [inputs.shaft_motion.y]
@@ -100,6 +101,10 @@ pub fn read_settable(s: &Scenario, v: &Variable) -> Option<Value> {
         Quantity::ShaftCoupling => Value::Integer(coupling_value(s.params.shaft_coupling)),
         Quantity::HousingCoupling => Value::Integer(coupling_value(s.params.housing_coupling)),
         Quantity::InitEquilibrium => Value::Boolean(s.settings.init_equilibrium),
+        Quantity::SolverMethod => Value::Integer(match s.settings.method {
+            SolverMethod::Rk4 => 1,
+            SolverMethod::Dopri5 => 2,
+        }),
         _ => return None,
     })
 }
@@ -117,18 +122,42 @@ pub struct OutputView {
 }
 
 impl OutputView {
+    /// Everything from one evaluation of the ball contacts: the ball loads and the tangent
+    /// stiffness (n K delta^(n-1) per loaded ball, as [`crate::model::BearingModel::
+    /// contact_stiffness`] sums it) ride along with the outputs.
     pub fn of(sim: &Simulator) -> Self {
         let mut ball_loads = [0.0; N_MAX];
-        sim.ball_loads(&mut ball_loads);
+        let model = sim.model();
+        let (n, k, three_halves) = (model.params.exponent, model.k, n_is_three_halves(model));
+        let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
+        let outputs = sim.outputs_with(|b| {
+            if let Some(slot) = ball_loads.get_mut(b.index) {
+                *slot = b.load;
+            }
+            if b.deflection > 0.0 {
+                let kb = if three_halves {
+                    1.5 * k * b.deflection.sqrt()
+                } else {
+                    n * k * b.deflection.powf(n - 1.0)
+                };
+                kxx += kb * b.cos * b.cos;
+                kxy += kb * b.cos * b.sin;
+                kyy += kb * b.sin * b.sin;
+            }
+        });
         Self {
-            outputs: sim.outputs(),
+            outputs,
             ball_loads,
-            k_used: sim.model().k,
-            depth_used: sim.model().defect.depth,
+            k_used: model.k,
+            depth_used: model.defect.depth,
             integrals: sim.force_integrals(),
-            stiffness: sim.contact_stiffness_matrix(),
+            stiffness: [[kxx, kxy], [kxy, kyy]],
         }
     }
+}
+
+fn n_is_three_halves(model: &crate::model::BearingModel) -> bool {
+    model.params.exponent == 1.5
 }
 
 /// The value of an output or calculated parameter.
@@ -226,6 +255,9 @@ pub(super) fn write_field(next: &mut Scenario, v: &Variable, value: &Value) -> R
                 }
                 Quantity::HousingCoupling => {
                     next.params.housing_coupling = [Coupling::Integrated, Coupling::Prescribed][i]
+                }
+                Quantity::SolverMethod => {
+                    next.settings.method = [SolverMethod::Rk4, SolverMethod::Dopri5][i]
                 }
                 _ => unreachable!("choice row without field: {}", v.name),
             }

@@ -87,7 +87,46 @@ impl BearingModel {
     /// dy/dt and the force of the balls on the housing it was computed with (eqs. 12-13).
     #[inline]
     pub fn derivatives_and_force(&self, y: &State, u: &Inputs) -> (State, ContactForce) {
-        let f = self.contact_force_at(y);
+        self.derivatives_in_zones(y, u, None)
+    }
+
+    /// [`Self::derivatives_and_force`] with the defect-zone membership given (`Some(mask)`)
+    /// or tested from the angles (`None`): see [`BearingModel::contact_in_zones`].
+    #[inline]
+    pub fn derivatives_in_zones(
+        &self,
+        y: &State,
+        u: &Inputs,
+        zones: Option<u64>,
+    ) -> (State, ContactForce) {
+        self.derivatives_in_zones_trig(y, u, zones, y[THETA_C].sin_cos())
+    }
+
+    /// [`Self::derivatives_in_zones`] with (sin, cos) of the cage angle y[THETA_C] given
+    /// ([`BearingModel::contact_in_zones_trig`]).
+    #[inline(always)]
+    pub fn derivatives_in_zones_trig(
+        &self,
+        y: &State,
+        u: &Inputs,
+        zones: Option<u64>,
+        cage_trig: (f64, f64),
+    ) -> (State, ContactForce) {
+        let (dx, dy) = (y[XS] - y[XH], y[YS] - y[YH]);
+        let f = match zones {
+            Some(mask) if self.has_fast_contact() => {
+                self.contact_force_masked(dx, dy, cage_trig, mask)
+            }
+            _ => {
+                self.contact_in_zones_trig(dx, dy, y[THETA_C], cage_trig, y[THETA_S], zones, |_| {})
+            }
+        };
+        (self.derivatives_with_force(y, u, f), f)
+    }
+
+    /// dy/dt for a ball force `f` on the housing already evaluated in state `y` (eqs. 14-17).
+    #[inline(always)]
+    pub fn derivatives_with_force(&self, y: &State, u: &Inputs, f: ContactForce) -> State {
         let p = &self.params;
         let mut d = State::zeros();
         d[XS] = y[VXS];
@@ -110,7 +149,7 @@ impl BearingModel {
         }
         d[THETA_S] = u.speed;
         d[THETA_C] = self.cage_ratio * u.speed; // eq. (6)
-        (d, f)
+        d
     }
 
     /// Replaces the motion of prescribed bodies by the inputs' (at a communication point).

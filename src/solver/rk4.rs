@@ -17,6 +17,7 @@ impl<const N: usize> Integrator<N> for Rk4 {
         h: f64,
     ) -> SVector<f64, N> {
         let half = 0.5 * h;
+        system.begin_step(t, y, h);
         let k1 = system.rhs(t, y);
         let k2 = system.rhs(t + half, &(y + k1 * half));
         let k3 = system.rhs(t + half, &(y + k2 * half));
@@ -28,22 +29,11 @@ impl<const N: usize> Integrator<N> for Rk4 {
 #[cfg(test)]
 mod tests {
     use super::super::advance;
+    use super::super::test_problems::{oscillator_error_at_one, Oscillator};
     use super::*;
 
-    /// y'' = -y: a test problem with a known solution.
-    struct Oscillator;
-    impl OdeSystem<2> for Oscillator {
-        fn rhs(&self, _t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
-            SVector::<f64, 2>::new(y[1], -y[0])
-        }
-    }
-
     fn error_at_one(h: f64) -> f64 {
-        let mut t = 0.0;
-        let mut y = SVector::<f64, 2>::new(1.0, 0.0);
-        advance(&Rk4, &Oscillator, &mut t, &mut y, 1.0, h).unwrap();
-        assert_eq!(t, 1.0);
-        (y[0] - 1f64.cos()).abs()
+        oscillator_error_at_one(&Rk4, h)
     }
 
     #[test]

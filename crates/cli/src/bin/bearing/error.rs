@@ -84,6 +84,13 @@ pub enum CliError {
     #[error("coupling study: {0}")]
     Coupling(#[from] bearing_cli::coupling::StudyError),
 
+    /// Writing the Parquet result failed.
+    #[error("cannot write the Parquet file {target}: {message}")]
+    Parquet { target: String, message: String },
+
+    #[error("solver study: {0}")]
+    Solvers(#[from] bearing_cli::solvers::StudyError),
+
     /// A run or step of `bearing study` failed (its message names which).
     #[error("{0}")]
     Failed(String),
@@ -185,6 +192,8 @@ impl CliError {
             | CliError::Importer(_)
             | CliError::System(_)
             | CliError::Coupling(_)
+            | CliError::Solvers(_)
+            | CliError::Parquet { .. }
             | CliError::Failed(_) => EXIT_FAILURE,
         }
     }
