@@ -345,8 +345,8 @@ impl FmuModel for BearingFmu {
     /// accelerations are computed from them) and the ball force's impulse (x, y) and first
     /// moment (x, y) over that interval f64; then the solver's trajectory: restart flag u8,
     /// time f64, N_STATES states f64, RK4 grid origin f64 and index u64, zone mask u64, proposed
-    /// step f64, error memory f64, carried integrals 4 x f64, first-stage flag u8, its moment
-    /// origin f64 and FIRST_STAGE_LEN x f64. Format version 4 added the
+    /// step f64, error memory f64, carried integrals 4 x f64, first-stage flag u8 and
+    /// FIRST_STAGE_LEN x f64. Format version 4 added the
     /// trajectory; 3 added the input derivatives and
     /// the force integrals; version 2 added the last interval (version 1 had no
     /// mean-acceleration outputs).
@@ -383,7 +383,6 @@ impl FmuModel for BearingFmu {
                 p.extend_from_slice(&x.to_le_bytes());
             }
             p.push(u8::from(point.first_stage.is_some()));
-            p.extend_from_slice(&point.first_stage_t0.to_le_bytes());
             for x in point.first_stage.unwrap_or([0.0; FIRST_STAGE_LEN]) {
                 p.extend_from_slice(&x.to_le_bytes());
             }
@@ -463,7 +462,6 @@ impl FmuModel for BearingFmu {
             1 => true,
             other => return Err(bad(format!("first-stage flag {other}"))),
         };
-        let first_stage_t0 = r.f64()?;
         let mut first_stage = [0.0; FIRST_STAGE_LEN];
         for x in &mut first_stage {
             *x = r.f64()?;
@@ -478,7 +476,6 @@ impl FmuModel for BearingFmu {
             last_error,
             carry,
             first_stage: has_first_stage.then_some(first_stage),
-            first_stage_t0,
         };
         sim.set_solver_point(point, restart)
             .map_err(|e| bad(e.to_string()))?;

@@ -54,11 +54,10 @@ pub struct SolverPoint {
     /// subtract them.
     pub carry: [f64; 4],
     /// Event-located: the first stage f(time, state) of the next step as the trajectory has
-    /// it (the last step's FSAL stage), with its first-moment entries about `first_stage_t0`;
-    /// None after a restart (then it is evaluated). Kept so that a restored state continues
-    /// with the very same numbers.
+    /// it (the last step's FSAL stage); its first-moment entries F (t - t0) are recomputed from
+    /// its impulse entries F for the interval it serves. None after a restart (then it is
+    /// evaluated). Kept so that a restored state continues with the very same numbers.
     pub first_stage: Option<[f64; N_SOLVED]>,
-    pub first_stage_t0: f64,
 }
 
 impl SolverPoint {
@@ -75,7 +74,6 @@ impl SolverPoint {
             last_error: previous.map_or(1e-4, |p| p.last_error),
             carry: [0.0; 4],
             first_stage: None,
-            first_stage_t0: time,
         }
     }
 
@@ -87,7 +85,6 @@ impl SolverPoint {
             && self.state.iter().all(|v| v.is_finite())
             && self.origin.is_finite()
             && self.carry.iter().all(|v| v.is_finite())
-            && self.first_stage_t0.is_finite()
             && self.first_stage.iter().flatten().all(|v| v.is_finite());
         if !finite {
             return Err("a non-finite value".into());
@@ -202,14 +199,6 @@ fn zero_integrals(y: &mut Solved) {
     }
 }
 
-/// `x.pipe(f)` = `f(x)`.
-trait Pipe: Sized {
-    fn pipe<R>(self, f: impl FnOnce(Self) -> R) -> R {
-        f(self)
-    }
-}
-impl<T> Pipe for T {}
-
 fn solved_from(state: &State) -> Solved {
     let mut y = Solved::zeros();
     y.fixed_rows_mut::<N_STATES>(0).copy_from(state);
@@ -311,7 +300,7 @@ where
             // moments about its own start: then it reads the same whether it was kept from the
             // previous interval (which needed it for its output) or is taken afresh (after a
             // restored state), and a restored instance continues bit for bit.
-            loop {
+            let (main, end) = loop {
                 if ep.t >= t_end {
                     // Nothing to integrate (an empty interval, or one that rounds away).
                     break (ep.y, ep.y);
@@ -363,16 +352,13 @@ where
                     break (ep.y, ep.y);
                 }
                 // The next step reaches past t_end: it is taken on its own (above).
+            };
+            (point.time, point.zones) = (ep.t, ep.mode);
+            (point.proposed_step, point.last_error) = (ep.h, ep.err_prev);
+            if f_ready {
+                point.first_stage = Some(ep.f.into());
             }
-            .pipe(|(main, end)| {
-                (point.time, point.zones) = (ep.t, ep.mode);
-                (point.proposed_step, point.last_error) = (ep.h, ep.err_prev);
-                if f_ready {
-                    point.first_stage = Some(ep.f.into());
-                    point.first_stage_t0 = system.t0;
-                }
-                (main, end)
-            })
+            (main, end)
         }
     };
     point.state = main.fixed_rows::<N_STATES>(0).into_owned();
