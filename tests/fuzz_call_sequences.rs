@@ -604,11 +604,21 @@ fn prefix_op() -> impl Strategy<Value = Op> {
             items: vec![(VrPick::Known(row_index("defect.kind")), IntPick::Small(k))],
             nulls: Nulls::None,
         }),
+        // The blow-up: RK4 at its largest step (the default dopri5 controls its step). The
+        // method comes first in `case()`.
         1 => Just(Op::SetReal {
             items: vec![(VrPick::Known(row_index("solver.step")), RealPick::Max)],
             nulls: Nulls::None,
         }),
     ]
+}
+
+/// Whether `op` is the blow-up's largest RK4 step.
+fn is_largest_step(op: &Op) -> bool {
+    matches!(op, Op::SetReal { items, .. } if items.iter().any(|(vr, pick)| {
+        matches!(vr, VrPick::Known(i) if *i == row_index("solver.step"))
+            && matches!(pick, RealPick::Max)
+    }))
 }
 
 fn case() -> impl Strategy<Value = Case> {
@@ -621,7 +631,16 @@ fn case() -> impl Strategy<Value = Case> {
         any::<bool>(),
     )
         .prop_map(|(logging_on, prefix, boot, stop, ops, reuse)| {
-            let mut all = prefix;
+            let mut all = Vec::with_capacity(prefix.len() + ops.len() + 2);
+            for op in prefix {
+                if is_largest_step(&op) {
+                    all.push(Op::SetInteger {
+                        items: vec![(VrPick::Known(row_index("solver.method")), IntPick::Small(1))],
+                        nulls: Nulls::None,
+                    });
+                }
+                all.push(op);
+            }
             if boot {
                 all.push(Op::Boot { stop });
             }
