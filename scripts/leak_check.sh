@@ -11,7 +11,7 @@
 # the cycles: debug logging with every category (messages formatted by the FMU and passed to a
 # variadic logger), FMU state get/serialize/deserialize/set/free, fmi2Reset and a second run,
 # rejected calls (NaN value, wrong communication point, illegal call sequence: each fmi2Error
-# with a logged message), and a discarded step (solver.step = 1e-3 overflows). The library is
+# with a logged message), and a discarded step (rk4 at solver.step = 1e-3 overflows). The library is
 # dlclose'd and dlopen'ed again every 1,000 cycles, as fmpy does per run. The driver checks
 # every status and exits non-zero on an unexpected one.
 #
@@ -70,7 +70,8 @@ outputs = [
 mi = root.find("CoSimulation").get("modelIdentifier")
 print(f"{out}/binaries/linux64/{mi}.so")
 print(root.get("guid"))
-for name in ("defect.kind", "defect.width", "bearing.Pd", "solver.step", "shaft.F_ext_x"):
+for name in ("defect.kind", "defect.width", "bearing.Pd", "solver.step", "shaft.F_ext_x",
+             "solver.method"):
     print(vr[name])
 print(",".join(outputs))
 PY
@@ -187,8 +188,8 @@ static void start(const Api *a, fmi2Component c, long i) {
 }
 
 int main(int argc, char **argv) {
-    if (argc != 10) {
-        fprintf(stderr, "usage: driver SO GUID VR_KIND VR_WIDTH VR_PD VR_STEP VR_FX OUTPUTS CYCLES\n");
+    if (argc != 11) {
+        fprintf(stderr, "usage: driver SO GUID VR_KIND VR_WIDTH VR_PD VR_STEP VR_FX OUTPUTS CYCLES VR_METHOD\n");
         return 2;
     }
     const char *so = argv[1], *guid = argv[2];
@@ -197,6 +198,7 @@ int main(int argc, char **argv) {
     fmi2ValueReference vr_pd = (fmi2ValueReference)atol(argv[5]);
     fmi2ValueReference vr_step = (fmi2ValueReference)atol(argv[6]);
     fmi2ValueReference vr_fx = (fmi2ValueReference)atol(argv[7]);
+    fmi2ValueReference vr_method = (fmi2ValueReference)atol(argv[10]);
     fmi2ValueReference outputs[256];
     size_t n_out = 0;
     for (char *p = strtok(argv[8], ","); p && n_out < 256; p = strtok(NULL, ","))
@@ -230,8 +232,10 @@ int main(int argc, char **argv) {
         EXPECT(a.setReal(c, &vr_width, 1, &width), fmi2OK);
         EXPECT(a.setReal(c, &vr_pd, 1, &pd), fmi2OK);
         int blow_up = i % 100 == 99;
-        if (blow_up) {
+        if (blow_up) { /* RK4 (solver.method = 1) at its largest step: the default dopri5 controls its step */
             fmi2Real big = 1e-3;
+            fmi2Integer rk4 = 1;
+            EXPECT(a.setInteger(c, &vr_method, 1, &rk4), fmi2OK);
             EXPECT(a.setReal(c, &vr_step, 1, &big), fmi2OK);
         }
         start(&a, c, i);
@@ -305,7 +309,7 @@ valgrind --leak-check=full --show-leak-kinds=definite,indirect \
     --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \
     --log-file="$WORK/valgrind.log" \
     "$WORK/driver" "$SO" "${ARGS[1]}" "${ARGS[2]}" "${ARGS[3]}" "${ARGS[4]}" "${ARGS[5]}" \
-    "${ARGS[6]}" "${ARGS[7]}" "$CYCLES"
+    "${ARGS[6]}" "${ARGS[8]}" "$CYCLES" "${ARGS[7]}"
 rc=$?
 set -e
 sed -n '/HEAP SUMMARY/,$p' "$WORK/valgrind.log"
